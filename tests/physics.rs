@@ -133,6 +133,7 @@ rheology = { kind = "newtonian" }
 [numerics]
 dx = 0.005
 sound_speed = 20.0
+tension = true
 [[release]]
 s_start = 0.0
 s_end = 0.1
@@ -153,10 +154,13 @@ time = 0.25
     for (t_star, z_exp, z, rel) in report {
         // The inviscid model, released instantly, leads the experiment at every time (the
         // experiment's gate took time to open, and its bed and water were not inviscid); the
-        // lead shrinks as the surge develops. Measured at a/20 (this test), a/40 and a/80:
-        // +9 % … +19 %, growing slightly with resolution, so it is the model's, not the
-        // discretisation's. The issue's ±10 % band is met only from T ≈ 3.3 on; this test
-        // bounds the lead at 20 % so that a real change in the solver shows.
+        // lead shrinks as the surge develops. Water carries tension here: without it the density
+        // floor at ρ₀ adds pressure to the expanding column and the lead grows by 1–4 points.
+        // Measured with tension at a/20 (this test): +12, +15, +11, +9, +6 %; at a/40
+        // +14, +18, +15, +12, +10 %; at a/80 +13, +18, +16, +14, +12 %: the lead does not
+        // shrink with resolution, so it is the model's, not the discretisation's. The issue's
+        // ±10 % band is met from T ≈ 2.5 on at a/20; this test bounds the lead at 20 % so that
+        // a real change in the solver shows.
         assert!(
             rel > 0.0,
             "at T = {t_star}: Z = {z:.3} trails the experiment's {z_exp}"
