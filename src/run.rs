@@ -13,13 +13,17 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::math::Real;
+use crate::measure::column::{ApproachFlow, approach_flow};
+use crate::measure::dead_zone::{DeadZone, dead_zone};
 use crate::measure::envelope::Envelopes;
 use crate::measure::impact::{StructureLoad, structure_loads};
+use crate::measure::velocity_profile::{Layer, ProfileSums, profile_at};
 use crate::measure::{FlowRecord, RunoutTracker};
 use crate::output::structures::StructuresWriter;
 use crate::output::summary::{
-    Guards, MassBalance, ParticleCounts, RunInfo, StructureSummary, Summary,
+    Assessment, Guards, MassBalance, ParticleCounts, RunInfo, StructureSummary, Summary,
 };
+use crate::output::table::TableWriter;
 use crate::output::timeseries::TimeseriesWriter;
 use crate::output::vtk::SnapshotWriter;
 use crate::output::{OutputError, resolved};
@@ -107,8 +111,15 @@ fn run_in_pool(
     };
     let t_end = scenario.end.time;
     let interval = scenario.output.interval;
-    let initial_mass = solver.particles().total_mass();
-    let mut observers = Observers::new(&solver, dir)?;
+    // Released mass: the particles that were there before the inflow filled its buffer.
+    let released = solver.initial_count();
+    let p0 = solver.particles();
+    let initial_mass: Real = (0..p0.len())
+        .filter(|&i| u64::from(p0.id[i]) < released)
+        .map(|i| p0.m[i])
+        .sum::<Real>()
+        + 0.0; // an empty sum is −0
+    let mut observers = Observers::new(&solver, &scenario, dir)?;
     let start = Instant::now();
     let mut particle_steps: u64 = 0;
     solver.evaluate();
@@ -179,12 +190,17 @@ fn run_in_pool(
         s.write(&solver)?;
     }
     let wall_time = start.elapsed().as_secs_f64();
+    observers.finish()?;
     let Observers {
         records,
         tracker,
         wall_names,
         load_history,
         envelopes,
+        structures,
+        probe_history,
+        dead_history,
+        rest_speed,
         ..
     } = observers;
     let last = records.last().copied().unwrap_or_default();
@@ -213,16 +229,26 @@ fn run_in_pool(
         },
         mass_balance: MassBalance {
             initial_kg_per_m: initial_mass,
+            injected_kg_per_m: counts.injected_mass,
             in_domain_kg_per_m: in_domain,
             outflow_kg_per_m: counts.outflow_mass,
             escaped_kg_per_m: counts.escaped_mass,
-            relative_error: (in_domain + counts.outflow_mass + counts.escaped_mass - initial_mass)
-                / initial_mass,
+            relative_error: (in_domain + counts.outflow_mass + counts.escaped_mass
+                - initial_mass
+                - counts.injected_mass)
+                / (initial_mass + counts.injected_mass),
         },
         runout: tracker.result(solver.walls().profile(), release_top),
         max_speed_m_s: tracker.max_speed,
         max_speed_time_s: tracker.max_speed_time,
-        structures: summarise_loads(&wall_names, &load_history),
+        structures: summarise_loads(
+            &wall_names,
+            &load_history,
+            &structures,
+            &probe_history,
+            &dead_history,
+            rest_speed,
+        ),
         guards: Guards {
             wall_guard: last.wall_guard,
             escaped: counts.escaped,
@@ -244,6 +270,26 @@ fn run_in_pool(
     })
 }
 
+/// A structure as the measurements see it.
+#[derive(Clone, Debug)]
+struct StructurePlan {
+    s_face: Real,
+    height: Real,
+    probe_s: Real,
+    load_threshold: Option<Real>,
+}
+
+/// A station and what remains to measure there.
+#[derive(Clone, Debug)]
+struct StationPlan {
+    name: String,
+    s: Real,
+    times: Vec<Real>,
+    next: usize,
+    window: Option<[Real; 2]>,
+    sums: ProfileSums,
+}
+
 /// Everything measured at each output time, and the files it goes to.
 struct Observers {
     series: TimeseriesWriter,
@@ -253,10 +299,22 @@ struct Observers {
     loads: Option<StructuresWriter>,
     load_history: Vec<(Real, Vec<StructureLoad>)>,
     envelopes: Envelopes,
+    structures: Vec<StructurePlan>,
+    rest_speed: Real,
+    probes: Option<TableWriter>,
+    probe_history: Vec<Vec<ApproachFlow>>,
+    dead_zones: Option<TableWriter>,
+    dead_history: Vec<Vec<DeadZone>>,
+    stations: Vec<StationPlan>,
+    profiles: Option<TableWriter>,
 }
 
 impl Observers {
-    fn new(solver: &crate::sph::Solver, dir: &Path) -> Result<Self, OutputError> {
+    fn new(
+        solver: &crate::sph::Solver,
+        scenario: &Scenario,
+        dir: &Path,
+    ) -> Result<Self, OutputError> {
         let wall_names: Vec<String> = solver
             .walls()
             .owners
@@ -272,6 +330,106 @@ impl Observers {
                 &wall_names,
             )?)
         };
+        let structures: Vec<StructurePlan> = scenario
+            .structures
+            .iter()
+            .map(|st| StructurePlan {
+                s_face: st.s,
+                height: st.height,
+                probe_s: st.s - st.probe_distance.unwrap_or(20.0 * st.height),
+                load_threshold: st.load_threshold,
+            })
+            .collect();
+        let rest_speed = scenario
+            .measure
+            .rest_speed
+            .or(scenario.material.rheology.critical_speed())
+            .unwrap_or(DEFAULT_REST_SPEED);
+        let (mut probes, mut dead_zones) = (None, None);
+        if !structures.is_empty() {
+            let names: Vec<&str> = wall_names.iter().map(String::as_str).collect();
+            let mut cols = vec![("t_s".to_string(), "simulated time (s)".to_string())];
+            let mut notes = Vec::new();
+            for (k, st) in structures.iter().enumerate() {
+                let w = k + 1;
+                notes.push(format!(
+                    "w{w} is `{}`, its probe at s = {} m, {} m upstream of its face",
+                    names[k],
+                    st.probe_s,
+                    st.s_face - st.probe_s
+                ));
+                cols.extend([
+                    (format!("w{w}_depth_m"), "flow depth normal to the bed at the probe: highest material particle centre plus half a spacing, material = at least 3 neighbours within 2h, particles within one spacing of the probe's chainage (m)".to_string()),
+                    (format!("w{w}_density_kg_m3"), "mass-weighted mean particle density there (kg/m³)".to_string()),
+                    (format!("w{w}_velocity_m_s"), "depth-averaged velocity along the bed, mass-weighted, downhill positive (m/s)".to_string()),
+                    (format!("w{w}_froude"), "Froude number v/sqrt(g h cos θ)".to_string()),
+                ]);
+            }
+            probes = Some(TableWriter::create(
+                &dir.join("probes.csv"),
+                "talus approaching flow at each structure's probe",
+                &notes,
+                &cols,
+            )?);
+            let mut cols = vec![("t_s".to_string(), "simulated time (s)".to_string())];
+            let mut notes = vec![format!(
+                "dead zone: the run of bins one particle spacing long along s, from the face upstream without a gap, each holding a near-rest material particle (speed below {rest_speed} m/s, at least 3 neighbours) within 1.5 spacings of the bed"
+            )];
+            for (k, st) in structures.iter().enumerate() {
+                let w = k + 1;
+                notes.push(format!(
+                    "w{w} is `{}`, face at s = {} m",
+                    names[k], st.s_face
+                ));
+                cols.extend([
+                    (format!("w{w}_length_m"), "dead-zone length L along the bed from the face (m)".to_string()),
+                    (format!("w{w}_s_upstream_m"), "chainage of its upstream end (m)".to_string()),
+                    (format!("w{w}_height_m"), "largest height of near-rest material in it, normal to the bed, plus half a spacing (m)".to_string()),
+                    (format!("w{w}_mass_kg_per_m"), "near-rest mass in it (kg per m of width)".to_string()),
+                ]);
+            }
+            dead_zones = Some(TableWriter::create(
+                &dir.join("dead_zones.csv"),
+                "talus dead zones upstream of each structure",
+                &notes,
+                &cols,
+            )?);
+        }
+        let stations: Vec<StationPlan> = scenario
+            .stations
+            .iter()
+            .enumerate()
+            .map(|(k, st)| StationPlan {
+                name: st
+                    .name
+                    .clone()
+                    .unwrap_or_else(|| format!("station {}", k + 1)),
+                s: st.s,
+                times: st.times.clone(),
+                next: 0,
+                window: st.window,
+                sums: ProfileSums::default(),
+            })
+            .collect();
+        let profiles = if stations.is_empty() {
+            None
+        } else {
+            Some(TableWriter::create(
+                &dir.join("velocity_profiles.csv"),
+                "talus velocity profiles normal to the bed at stations",
+                &["each profile: the material particles within one spacing of the station's chainage, in layers one spacing thick from the bed up; a layer's velocity is the mass-weighted mean of its particles' (over every output time of a window, for a window profile)".to_string()],
+                &[
+                    ("station".into(), "station name".into()),
+                    ("s_m".into(), "station chainage (m)".into()),
+                    ("t_from_s".into(), "start of the averaging window, or the instant (s)".into()),
+                    ("t_to_s".into(), "end of the averaging window, or the instant (s)".into()),
+                    ("eta_m".into(), "height of the layer's centre above the bed, normal to it (m)".into()),
+                    ("u_along_m_s".into(), "mean velocity along the bed, downhill positive (m/s)".into()),
+                    ("u_normal_m_s".into(), "mean velocity normal to the bed, away from it positive (m/s)".into()),
+                    ("samples".into(), "particle samples in the layer".into()),
+                ],
+            )?)
+        };
         Ok(Self {
             series: TimeseriesWriter::create(&dir.join("timeseries.csv"))?,
             records: Vec::new(),
@@ -281,28 +439,119 @@ impl Observers {
             load_history: Vec::new(),
             // Bins of one kernel support along s.
             envelopes: Envelopes::new(solver, 2.0 * solver.numerics().h()),
+            structures,
+            rest_speed,
+            probes,
+            probe_history: Vec::new(),
+            dead_zones,
+            dead_history: Vec::new(),
+            stations,
+            profiles,
         })
     }
 
     /// Measures the solver's state (reading it only) and appends the rows.
     fn observe(&mut self, solver: &crate::sph::Solver) -> Result<FlowRecord, OutputError> {
         let r = FlowRecord::measure(solver);
+        let t = solver.time();
         self.tracker.observe(&r);
         self.records.push(r);
         self.series.append(&r)?;
         self.envelopes.observe(solver);
         if let Some(w) = self.loads.as_mut() {
             let loads = structure_loads(solver);
-            w.append(solver.time(), &loads)?;
-            self.load_history.push((solver.time(), loads));
+            w.append(t, &loads)?;
+            self.load_history.push((t, loads));
+        }
+        if let Some(w) = self.probes.as_mut() {
+            let flows: Vec<ApproachFlow> = self
+                .structures
+                .iter()
+                .map(|st| approach_flow(solver, st.probe_s))
+                .collect();
+            let mut cells = vec![t.to_string()];
+            for f in &flows {
+                cells.extend([f.depth, f.density, f.velocity, f.froude].map(|v| v.to_string()));
+            }
+            w.append(&cells)?;
+            self.probe_history.push(flows);
+        }
+        if let Some(w) = self.dead_zones.as_mut() {
+            let zones: Vec<DeadZone> = self
+                .structures
+                .iter()
+                .map(|st| dead_zone(solver, st.s_face, self.rest_speed))
+                .collect();
+            let mut cells = vec![t.to_string()];
+            for z in &zones {
+                cells.extend([z.length, z.s_upstream, z.height, z.mass].map(|v| v.to_string()));
+            }
+            w.append(&cells)?;
+            self.dead_history.push(zones);
+        }
+        for st in &mut self.stations {
+            while st.next < st.times.len() && t >= st.times[st.next] - 1e-9 {
+                st.next += 1;
+                let layers = profile_at(solver, st.s);
+                if let Some(w) = self.profiles.as_mut() {
+                    write_profile(w, &st.name, st.s, t, t, &layers)?;
+                }
+            }
+            if let Some([a, b]) = st.window
+                && t >= a - 1e-9
+                && t <= b + 1e-9
+            {
+                st.sums.add(solver, st.s);
+            }
         }
         Ok(r)
     }
+
+    /// Writes the window profiles: at the end of the run.
+    fn finish(&mut self) -> Result<(), OutputError> {
+        for st in &self.stations {
+            if let (Some([a, b]), Some(w)) = (st.window, self.profiles.as_mut()) {
+                write_profile(w, &st.name, st.s, a, b, &st.sums.layers())?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Near-rest speed of the dead-zone definition when the rheology has no critical speed
+/// (m/s): the paper's near-rest layer (Fig. 6).
+const DEFAULT_REST_SPEED: Real = 0.05;
+
+fn write_profile(
+    w: &mut TableWriter,
+    name: &str,
+    s: Real,
+    t0: Real,
+    t1: Real,
+    layers: &[Layer],
+) -> Result<(), OutputError> {
+    for l in layers {
+        w.append(&[
+            name.replace(',', ";"),
+            s.to_string(),
+            t0.to_string(),
+            t1.to_string(),
+            l.eta.to_string(),
+            l.u_along.to_string(),
+            l.u_normal.to_string(),
+            l.samples.to_string(),
+        ])?;
+    }
+    Ok(())
 }
 
 fn summarise_loads(
     names: &[String],
     history: &[(Real, Vec<StructureLoad>)],
+    structures: &[StructurePlan],
+    probes: &[Vec<ApproachFlow>],
+    dead: &[Vec<DeadZone>],
+    rest_speed: Real,
 ) -> Vec<StructureSummary> {
     names
         .iter()
@@ -324,11 +573,25 @@ fn summarise_loads(
                 .windows(2)
                 .map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0))
                 .sum();
-            let (peak_pressure_time_s, peak_pressure) =
-                history.iter().map(|(t, l)| (*t, l[k].max_pressure)).fold(
-                    (0.0, Real::NEG_INFINITY),
-                    |a, b| if b.1 > a.1 { b } else { a },
-                );
+            let pmax: Vec<(Real, Real)> = history
+                .iter()
+                .map(|(t, l)| (*t, l[k].max_pressure))
+                .collect();
+            let (peak_pressure_time_s, peak_pressure) = pmax.iter().copied().fold(
+                (0.0, Real::NEG_INFINITY),
+                |a, b| if b.1 > a.1 { b } else { a },
+            );
+            let assessment = structures.get(k).map(|st| {
+                assess(
+                    st,
+                    &series,
+                    &pmax,
+                    peak_pressure,
+                    probes.iter().map(|p| p[k]).collect(),
+                    dead.iter().map(|d| d[k]).collect(),
+                    rest_speed,
+                )
+            });
             StructureSummary {
                 name: name.clone(),
                 peak_normal_force_n_per_m: peak,
@@ -337,7 +600,88 @@ fn summarise_loads(
                 impulse_n_s_per_m: impulse,
                 peak_pressure_pa: peak_pressure,
                 peak_pressure_time_s,
+                assessment,
             }
         })
         .collect()
+}
+
+fn assess(
+    st: &StructurePlan,
+    force: &[(Real, Real)],
+    pmax: &[(Real, Real)],
+    peak_pressure: Real,
+    probes: Vec<ApproachFlow>,
+    dead: Vec<DeadZone>,
+    rest_speed: Real,
+) -> Assessment {
+    let (threshold, definition) = match st.load_threshold {
+        Some(p) => (p, "structure.load_threshold".to_string()),
+        None => (
+            0.5 * peak_pressure.max(0.0),
+            "half the peak of the maximum face pressure (duration at half maximum)".to_string(),
+        ),
+    };
+    // Loaded output times; each counts for the interval up to the next one.
+    let loaded: Vec<usize> = (0..pmax.len())
+        .filter(|&i| pmax[i].1 > 0.0 && pmax[i].1 >= threshold)
+        .collect();
+    let duration = loaded
+        .iter()
+        .map(|&i| pmax.get(i + 1).map_or(0.0, |n| n.0 - pmax[i].0))
+        .sum();
+    let mean = |f: &dyn Fn(usize) -> Real| {
+        if loaded.is_empty() {
+            Real::NAN
+        } else {
+            loaded.iter().map(|&i| f(i)).sum::<Real>() / loaded.len() as Real
+        }
+    };
+    let depth = mean(&|i| probes.get(i).map_or(Real::NAN, |p| p.depth));
+    let density = mean(&|i| probes.get(i).map_or(Real::NAN, |p| p.density));
+    let velocity = mean(&|i| probes.get(i).map_or(Real::NAN, |p| p.velocity));
+    let mean_force = mean(&|i| force.get(i).map_or(Real::NAN, |f| f.1));
+    // Fr = v/√(g h cos θ) at the probe (ApproachFlow), averaged like the rest.
+    let froude_mean = mean(&|i| probes.get(i).map_or(Real::NAN, |p| p.froude));
+    let froude = if depth > 0.0 && froude_mean.is_finite() {
+        froude_mean
+    } else {
+        Real::NAN
+    };
+    let rho_v2 = density * velocity * velocity;
+    let (mut max_len, mut max_len_t, mut max_h, mut in_dead) = (0.0, 0.0, 0.0, false);
+    for (i, z) in dead.iter().enumerate() {
+        if z.length > max_len {
+            max_len = z.length;
+            max_len_t = pmax.get(i).map_or(0.0, |p| p.0);
+        }
+        max_h = Real::max(max_h, z.height);
+        in_dead |= z.length > 0.0 && z.s_upstream <= st.probe_s;
+    }
+    let last = dead.last().copied().unwrap_or_default();
+    Assessment {
+        s_m: st.s_face,
+        height_m: st.height,
+        probe_s_m: st.probe_s,
+        load_threshold_pa: threshold,
+        load_threshold_definition: definition,
+        loaded_duration_s: duration,
+        loaded_samples: loaded.len(),
+        approach_depth_m: depth,
+        approach_density_kg_m3: density,
+        approach_velocity_m_s: velocity,
+        approach_froude: froude,
+        rho_v2_pa: rho_v2,
+        k_peak: peak_pressure / rho_v2,
+        k_mean_pressure: mean_force / depth / rho_v2,
+        k_momentum_balance: 1.0 + 1.0 / (2.0 * froude * froude),
+        k_engineering_range: [1.0, 4.0],
+        probe_in_dead_zone: in_dead,
+        dead_zone_max_length_m: max_len,
+        dead_zone_max_length_time_s: max_len_t,
+        dead_zone_max_height_m: max_h,
+        dead_zone_final_length_m: last.length,
+        dead_zone_final_height_m: last.height,
+        rest_speed_m_s: rest_speed,
+    }
 }

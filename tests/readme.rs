@@ -57,6 +57,20 @@ s = 1.5
 height = 0.02
 crest_width = 0.05
 friction = { kind = "none" }
+probe_distance = 0.3
+load_threshold = 100.0
+[inflow]
+mass_rate = 7.0
+thickness = 0.02
+s = 0.02
+until = 0.5
+[[station]]
+name = "above the weir"
+s = 1.4
+times = [0.5]
+window = [0.5, 1.0]
+[measure]
+rest_speed = 0.05
 [end]
 time = 1.0
 rest_speed = 0.01
@@ -67,7 +81,8 @@ rest_speed = 0.01
             "rheology = { kind = \"mohr_coulomb\" }",
             "rheology = { kind = \"newtonian\" }",
         )
-        .replace("points = [[0.0, 1.0], [2.0, 0.0]]", "csv = \"p.csv\""),
+        .replace("points = [[0.0, 1.0], [2.0, 0.0]]", "csv = \"p.csv\"")
+        .replace("mass_rate = 7.0", "total_mass_rate = 0.35\nwidth = 0.05"),
     ];
     let mut keys = Vec::new();
     for text in &variants {

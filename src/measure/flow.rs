@@ -37,6 +37,8 @@ pub struct FlowRecord {
     pub outflow_mass: Real,
     /// Mass that escaped through the top or bottom (kg/m).
     pub escaped_mass: Real,
+    /// Mass that entered through the inflow so far (kg/m).
+    pub injected_mass: Real,
     /// Wall-guard corrections so far.
     pub wall_guard: u64,
 }
@@ -80,6 +82,7 @@ impl FlowRecord {
             mass,
             outflow_mass: c.outflow_mass,
             escaped_mass: c.escaped_mass,
+            injected_mass: c.injected_mass,
             wall_guard: c.wall_guard,
         }
     }

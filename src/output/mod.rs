@@ -7,6 +7,9 @@
 //!   collection that ParaView opens.
 //! - [`envelopes`] writes `envelopes.csv`.
 //! - [`profile`] writes `talus profile`'s CSV and SVG.
+//! - [`table`] writes the row-by-row CSV tables `probes.csv`, `dead_zones.csv` and
+//!   `velocity_profiles.csv`.
+//! - [`report`] draws the plots (SVG and PNG) and writes `report.html` from a run directory.
 //! - [`resolved`] writes `scenario.resolved.toml`, the scenario with every default filled in.
 
 pub mod envelopes;
@@ -14,6 +17,7 @@ pub mod profile;
 pub mod resolved;
 pub mod structures;
 pub mod summary;
+pub mod table;
 pub mod timeseries;
 pub mod vtk;
 

@@ -72,13 +72,15 @@ pub struct ParticleCounts {
 pub struct MassBalance {
     /// Released mass.
     pub initial_kg_per_m: Real,
+    /// Entered through the inflow, its initial buffer included.
+    pub injected_kg_per_m: Real,
     /// In the domain at the end.
     pub in_domain_kg_per_m: Real,
     /// Left through an open end.
     pub outflow_kg_per_m: Real,
     /// Escaped.
     pub escaped_kg_per_m: Real,
-    /// (in domain + outflow + escaped − initial) / initial.
+    /// (in domain + outflow + escaped − initial − injected) / (initial + injected).
     pub relative_error: Real,
 }
 
@@ -99,6 +101,63 @@ pub struct StructureSummary {
     pub peak_pressure_pa: Real,
     /// When it occurred (s).
     pub peak_pressure_time_s: Real,
+    /// For a structure of the scenario (not an end wall): the approaching flow, k and the dead
+    /// zone.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub assessment: Option<Assessment>,
+}
+
+/// What an engineer reads off a structure's load: the approaching flow at the probe, k beside
+/// the engineering range and the momentum balance, the loading's duration, the dead zone.
+#[derive(Clone, Debug, Serialize)]
+pub struct Assessment {
+    /// Chainage of the foot of the upstream face (m).
+    pub s_m: Real,
+    /// Height (m).
+    pub height_m: Real,
+    /// Chainage of the probe of the approaching flow (m).
+    pub probe_s_m: Real,
+    /// Pressure above which the structure counts as loaded (Pa).
+    pub load_threshold_pa: Real,
+    /// How the threshold was chosen.
+    pub load_threshold_definition: String,
+    /// Total time with the maximum face pressure at or above the threshold (s), counted between
+    /// output times.
+    pub loaded_duration_s: Real,
+    /// Output times at which it was loaded.
+    pub loaded_samples: usize,
+    /// Approaching flow at the probe, averaged over the loaded output times: depth normal to
+    /// the bed (m).
+    pub approach_depth_m: Real,
+    /// … mass-weighted density (kg/m³).
+    pub approach_density_kg_m3: Real,
+    /// … depth-averaged velocity along the bed (m/s).
+    pub approach_velocity_m_s: Real,
+    /// … Froude number v/√(g h cos θ), from the averaged depth and velocity.
+    pub approach_froude: Real,
+    /// ρv² of the approaching flow (Pa).
+    pub rho_v2_pa: Real,
+    /// k = P_max/(ρv²): the peak face pressure over the approaching flow's ρv².
+    pub k_peak: Real,
+    /// k of the mean pressure: (mean normal force over the loaded times / approach depth)/(ρv²).
+    pub k_mean_pressure: Real,
+    /// The momentum balance of a flow turned fully by a wall: 1 + 1/(2 Fr²).
+    pub k_momentum_balance: Real,
+    /// The range of k used in engineering practice (1 to 4; the founding paper finds 1–2).
+    pub k_engineering_range: [Real; 2],
+    /// Whether the probe stood inside the dead zone at some output time (then it did not see
+    /// the undisturbed approaching flow: set `probe_distance` farther upstream).
+    pub probe_in_dead_zone: bool,
+    /// Longest dead zone over the run, along the bed (m), and when (s).
+    pub dead_zone_max_length_m: Real,
+    pub dead_zone_max_length_time_s: Real,
+    /// Highest dead zone over the run, normal to the bed (m).
+    pub dead_zone_max_height_m: Real,
+    /// Dead zone at the last output time: length (m) and height (m).
+    pub dead_zone_final_length_m: Real,
+    pub dead_zone_final_height_m: Real,
+    /// Near-rest speed of the dead-zone definition (m/s).
+    pub rest_speed_m_s: Real,
 }
 
 /// Guard counts.

@@ -39,6 +39,10 @@ pub const COLUMNS: &[(&str, &str)] = &[
         "mass that left through the top or bottom of the domain (kg per m of width)",
     ),
     (
+        "injected_mass_kg_per_m",
+        "mass that entered through the inflow so far, its initial buffer included (kg per m of width)",
+    ),
+    (
         "wall_guard_count",
         "times so far the wall guard put a particle back in front of a wall",
     ),
@@ -72,7 +76,7 @@ impl TimeseriesWriter {
     /// Appends one row.
     pub fn append(&mut self, r: &FlowRecord) -> Result<(), OutputError> {
         let row = format!(
-            "{},{},{:e},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{:e},{},{},{},{},{},{},{},{},{},{},{}\n",
             r.time,
             r.steps,
             r.dt,
@@ -85,6 +89,7 @@ impl TimeseriesWriter {
             r.mass,
             r.outflow_mass,
             r.escaped_mass,
+            r.injected_mass,
             r.wall_guard
         );
         self.write(&row)

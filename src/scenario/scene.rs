@@ -6,8 +6,9 @@ use serde::Serialize;
 
 use super::schema::Scenario;
 use super::{ScenarioError, release, structures};
-use crate::math::{Real, deg};
+use crate::math::{Real, Vec2, deg};
 use crate::sph::eos::LinearEos;
+use crate::sph::inflow::Inflow;
 use crate::sph::particles::Particles;
 use crate::sph::solver::{Domain, Solver};
 use crate::sph::timestep::TimeStepLimits;
@@ -21,7 +22,7 @@ pub struct DerivedNumerics {
     pub h_m: Real,
     /// Kernel support 2h (m).
     pub support_m: Real,
-    /// Mass of a particle of the first release block (kg per m of width).
+    /// Mass of a particle, ρ₀ Δx² (kg per m of width).
     pub particle_mass_kg_per_m: Real,
     /// Number of particles at the start.
     pub particles: usize,
@@ -33,6 +34,26 @@ pub struct DerivedNumerics {
     /// How the profile was made from a DEM and a path, when it was.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dem_profile: Option<DemProfile>,
+    /// The inlet, when an inflow feeds the scene.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inflow: Option<InflowDerived>,
+}
+
+/// The inlet as built.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct InflowDerived {
+    /// Mass flow rate per metre of width, as built (kg/(s·m)).
+    pub mass_rate_kg_per_s_m: Real,
+    /// Stream depth at the inlet, normal to the bed: whole particle rows (m).
+    pub depth_m: Real,
+    /// Particle rows across the depth.
+    pub rows: usize,
+    /// Speed along the bed in the inlet buffer, q/(ρ₀ depth) (m/s).
+    pub speed_m_s: Real,
+    /// Chainage of the buffer's upstream edge (m).
+    pub s_m: Real,
+    /// Buffer length along the bed (m).
+    pub buffer_length_m: Real,
 }
 
 /// A profile made from a DEM and a path.
@@ -255,12 +276,88 @@ impl Scene {
                 z_hi = z_hi.max(p.y);
             }
         }
-        let release_top = particles
+        let inflow = scenario
+            .inflow
+            .as_mut()
+            .map(|f| *f.s.get_or_insert(s0 + dx));
+        let inflow = match (inflow, &scenario.inflow) {
+            (Some(s_in), Some(f)) => {
+                let rows = ((f.thickness / dx).round() as usize).max(1);
+                let k = profile.segment_at(s_in);
+                let (a, b) = (profile.vertex(k), profile.vertex(k + 1));
+                let along = (b - a).normalize();
+                let length = ((support / dx).ceil() + 1.0) * dx;
+                let s_buffer_end = s_in + length * along.x;
+                if s_in < s0 || s_buffer_end > b.x {
+                    return Err(invalid(format!(
+                        "inflow: the inlet buffer from s = {s_in} m to s = {s_buffer_end:.4} m must lie on one straight segment of the profile, which here runs from s = {} m to s = {} m",
+                        a.x, b.x
+                    )));
+                }
+                for (skey, fa, fb) in &footprints {
+                    if s_in < *fb && s_buffer_end > *fa {
+                        return Err(invalid(format!(
+                            "inflow: the inlet buffer from s = {s_in} m to s = {s_buffer_end:.4} m overlaps {skey}, which occupies s = {fa} m to {fb:.4} m"
+                        )));
+                    }
+                }
+                let z = profile.z_at(s_in).unwrap_or(a.y);
+                let inlet = Inflow::new(
+                    Vec2::new(s_in, z),
+                    along,
+                    dx,
+                    rows,
+                    f.rate_per_width(),
+                    support,
+                    eos,
+                    Vec2::new(0.0, -numerics.gravity),
+                    f.until.unwrap_or(Real::INFINITY),
+                );
+                z_hi = z_hi.max(z + inlet.depth() + dx);
+                Some(inlet)
+            }
+            _ => None,
+        };
+        // Each structure's probe: upstream of its zone of influence, clear of the inlet and of
+        // the profile's start by a kernel support.
+        let probe_floor = inflow
+            .as_ref()
+            .map_or(s0, |f| f.origin.x + f.length() * f.along.x)
+            + support;
+        for (k, st) in scenario.structures.iter_mut().enumerate() {
+            let room = st.s - probe_floor;
+            let d = match st.probe_distance {
+                Some(d) if d > room => {
+                    return Err(invalid(format!(
+                        "structure[{}].probe_distance = {d} m puts the probe at s = {:.4} m, upstream of the first chainage a probe may use, {probe_floor:.4} m (a kernel support clear of the profile's start or the inlet)",
+                        k + 1,
+                        st.s - d
+                    )));
+                }
+                Some(d) => d,
+                None => (20.0 * st.height).min(room),
+            };
+            if d <= 0.0 {
+                return Err(invalid(format!(
+                    "structure[{}] at s = {} m leaves no room upstream for its probe (the first chainage a probe may use is {probe_floor:.4} m)",
+                    k + 1,
+                    st.s
+                )));
+            }
+            st.probe_distance = Some(d);
+        }
+        let mut release_top = particles
             .x
             .iter()
             .fold((Real::NAN, Real::NEG_INFINITY), |acc, p| {
                 if p.y > acc.1 { (p.x, p.y) } else { acc }
             });
+        if let Some(f) = &inflow {
+            let top = f.origin + f.normal * f.depth();
+            if top.y > release_top.1 {
+                release_top = (top.x, top.y);
+            }
+        }
         let relief = (z_hi - z_lo).max(support);
         let domain = Domain {
             x_min: s0,
@@ -268,10 +365,9 @@ impl Scene {
             z_min: z_lo - 50.0 * h,
             z_max: z_hi + relief + 50.0 * h,
         };
-        let particle_mass = particles.m.first().copied().unwrap_or(0.0);
-        let count = particles.len();
+        let particle_mass = rho0 * dx * dx;
         let wall_segments = walls.segments.len();
-        let solver = Solver::new(
+        let mut solver = Solver::new(
             numerics,
             scenario.guards.clone(),
             rho0,
@@ -280,6 +376,19 @@ impl Scene {
             domain,
             particles,
         );
+        let inflow_derived = inflow.map(|f| {
+            let d = InflowDerived {
+                mass_rate_kg_per_s_m: f.mass_rate(),
+                depth_m: f.depth(),
+                rows: f.rows,
+                speed_m_s: f.speed,
+                s_m: f.origin.x,
+                buffer_length_m: f.length(),
+            };
+            solver.set_inflow(f);
+            d
+        });
+        let count = solver.particles().len();
         let derived = DerivedNumerics {
             h_m: h,
             support_m: support,
@@ -288,6 +397,7 @@ impl Scene {
             initial_time_step_limits_s: solver.initial_limits(),
             wall_segments,
             dem_profile,
+            inflow: inflow_derived,
         };
         Ok(Self {
             scenario,

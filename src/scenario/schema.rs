@@ -27,9 +27,18 @@ pub struct Scenario {
     pub bed: Bed,
     /// Numerical parameters.
     pub numerics: Numerics,
-    /// Release blocks (`[[release]]`), at least one.
+    /// Release blocks (`[[release]]`); at least one unless an inflow feeds the scene.
     #[serde(default, rename = "release")]
     pub releases: Vec<Release>,
+    /// A constant mass flow rate entering at the top (`[inflow]`). Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inflow: Option<InflowConfig>,
+    /// Stations where velocity profiles normal to the bed are measured (`[[station]]`).
+    #[serde(default, rename = "station", skip_serializing_if = "Vec::is_empty")]
+    pub stations: Vec<Station>,
+    /// Thresholds of the measurements (`[measure]`).
+    #[serde(default)]
+    pub measure: MeasureConfig,
     /// Structures standing on the terrain (`[[structure]]`).
     #[serde(default, rename = "structure", skip_serializing_if = "Vec::is_empty")]
     pub structures: Vec<Structure>,
@@ -137,6 +146,75 @@ fn is_nan(v: &Real) -> bool {
     v.is_nan()
 }
 
+/// A constant mass flow rate entering the domain (`[inflow]`), fed through an inlet buffer on
+/// a straight stretch of bed (see `sph::inflow`). Give `mass_rate`, or `total_mass_rate` with
+/// `width`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InflowConfig {
+    /// Mass flow rate per metre of width q (kg/(s·m)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_rate: Option<Real>,
+    /// Mass flow rate of the whole channel (kg/s); q = total_mass_rate / width.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub total_mass_rate: Option<Real>,
+    /// Channel width for `total_mass_rate` (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<Real>,
+    /// Stream depth at the inlet, normal to the bed (m), rounded to whole particle rows; the
+    /// inlet speed follows as V = q/(ρ₀ depth). Required.
+    pub thickness: Real,
+    /// Chainage of the inlet's upstream edge (m). Default: one particle spacing below the
+    /// first profile vertex.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub s: Option<Real>,
+    /// Time after which nothing more enters (s). Default: the whole run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until: Option<Real>,
+}
+
+impl InflowConfig {
+    /// The mass flow rate per metre of width (kg/(s·m)).
+    pub fn rate_per_width(&self) -> Real {
+        match (self.mass_rate, self.total_mass_rate, self.width) {
+            (Some(q), _, _) => q,
+            (None, Some(total), Some(w)) => total / w,
+            _ => Real::NAN,
+        }
+    }
+}
+
+/// A station (`[[station]]`): velocity profiles normal to the bed at chainage `s`, at chosen
+/// times and/or averaged over a time window.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Station {
+    /// Name used in outputs. Default: `station N`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Chainage (m). Required.
+    pub s: Real,
+    /// Output times at which an instantaneous profile is taken (s); each is taken at the first
+    /// output time at or after it. Default: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub times: Vec<Real>,
+    /// A time window `[t0, t1]` (s) over which the profile is averaged at every output time.
+    /// Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub window: Option<[Real; 2]>,
+}
+
+/// Thresholds of the measurements (`[measure]`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeasureConfig {
+    /// Speed below which material counts as near rest, for dead zones (m/s). Default: the
+    /// rheology's critical speed v_c where it has one (Mohr–Coulomb: the dead-zone switch),
+    /// else 0.05 m/s (the paper's near-rest layer, Fig. 6).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rest_speed: Option<Real>,
+}
+
 /// A structure (`[[structure]]`): a weir, dam or wall standing on the terrain.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -159,6 +237,15 @@ pub struct Structure {
     /// Friction of the structure's walls. Default: the bed's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction: Option<BedFriction>,
+    /// Distance upstream of the face's foot, along s, of the probe that measures the
+    /// approaching flow (m). Default: 20 × height (beyond the paper's longest dead zones,
+    /// Fig. 5), kept at least a kernel support inside the profile.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub probe_distance: Option<Real>,
+    /// Pressure above which the structure counts as loaded, for the load duration (Pa).
+    /// Default: half the peak of the maximum face pressure (the duration at half maximum).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load_threshold: Option<Real>,
 }
 
 fn default_face_angle() -> Real {
@@ -284,8 +371,58 @@ impl Scenario {
         self.material.rheology.validate()?;
         validate_friction("bed.friction", &self.bed.friction)?;
         self.numerics.validate()?;
-        if self.releases.is_empty() {
-            return Err("expected at least one [[release]] block".into());
+        if self.releases.is_empty() && self.inflow.is_none() {
+            return Err("expected at least one [[release]] block or an [inflow]".into());
+        }
+        if let Some(f) = &self.inflow {
+            match (f.mass_rate, f.total_mass_rate, f.width) {
+                (Some(q), None, None) => positive("inflow.mass_rate", q)?,
+                (None, Some(total), Some(w)) => {
+                    positive("inflow.total_mass_rate", total)?;
+                    positive("inflow.width", w)?;
+                }
+                _ => {
+                    return Err("inflow: give `mass_rate` (kg/(s·m)), or `total_mass_rate` (kg/s) with `width` (m)".into());
+                }
+            }
+            positive("inflow.thickness", f.thickness)?;
+            if let Some(s) = f.s
+                && !s.is_finite()
+            {
+                return Err(format!("inflow.s must be a finite chainage in m, got {s}"));
+            }
+            if let Some(t) = f.until {
+                positive("inflow.until", t)?;
+            }
+        }
+        for (k, st) in self.stations.iter().enumerate() {
+            let key = format!("station[{}]", k + 1);
+            if !st.s.is_finite() {
+                return Err(format!(
+                    "{key}.s must be a finite chainage in m, got {}",
+                    st.s
+                ));
+            }
+            for t in &st.times {
+                if !(t.is_finite() && *t >= 0.0) {
+                    return Err(format!("{key}.times: expected times ≥ 0 s, got {t}"));
+                }
+            }
+            if let Some([a, b]) = st.window
+                && !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a)
+            {
+                return Err(format!(
+                    "{key}.window = [{a}, {b}]: expected [t0, t1] with 0 ≤ t0 < t1 (s)"
+                ));
+            }
+            if st.times.is_empty() && st.window.is_none() {
+                return Err(format!(
+                    "{key}: give `times = [...]` or `window = [t0, t1]`"
+                ));
+            }
+        }
+        if let Some(v) = self.measure.rest_speed {
+            positive("measure.rest_speed", v)?;
         }
         for (k, r) in self.releases.iter().enumerate() {
             let key = format!("release[{}]", k + 1);
@@ -338,6 +475,12 @@ impl Scenario {
             }
             if let Some(f) = &s.friction {
                 validate_friction(&format!("{key}.friction"), f)?;
+            }
+            if let Some(d) = s.probe_distance {
+                positive(&format!("{key}.probe_distance"), d)?;
+            }
+            if let Some(p) = s.load_threshold {
+                positive(&format!("{key}.load_threshold"), p)?;
             }
         }
         positive("end.time", self.end.time)?;

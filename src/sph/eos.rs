@@ -4,7 +4,7 @@ use crate::math::Real;
 
 /// Weakly compressible equation of state, Lachamp et al. (2002), Eq. 15 (Monaghan 1989):
 /// P = P₀ + c² (ρ − ρ₀), with P₀ = 0; without tension, P = c² max(ρ − ρ₀, 0).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LinearEos {
     /// Reference density ρ₀ (kg/m³).
     pub rho0: Real,

@@ -1,8 +1,9 @@
 //! The SPH solver: kernel, neighbour search, particles, equation of state, rheologies, wall
-//! model, time step and the step loop.
+//! model, inflow, time step and the step loop.
 
 pub mod boundary;
 pub mod eos;
+pub mod inflow;
 pub mod kernel;
 pub mod neighbours;
 pub mod params;

@@ -24,6 +24,7 @@ use serde::Serialize;
 use crate::math::{Real, Vec2, vec2};
 use crate::sph::boundary::{self, WallContact, WallModel};
 use crate::sph::eos::LinearEos;
+use crate::sph::inflow::Inflow;
 use crate::sph::kernel::CubicSpline;
 use crate::sph::neighbours::CellList;
 use crate::sph::params::{GuardLimits, Numerics};
@@ -92,6 +93,10 @@ pub struct GuardCounts {
     pub outflow_mass: Real,
     /// Mass that escaped (kg/m).
     pub escaped_mass: Real,
+    /// Particles that entered through the inflow, the initial buffer included.
+    pub injected: u64,
+    /// Mass that entered through the inflow (kg/m).
+    pub injected_mass: Real,
 }
 
 /// Why a run stopped early.
@@ -192,6 +197,7 @@ pub struct Solver {
     /// Largest acceleration of the last step (m/s²), for the force limit of the next.
     last_max_acc: Real,
     scratch_real: Vec<Real>,
+    inflow: Option<Inflow>,
 }
 
 impl Solver {
@@ -249,7 +255,23 @@ impl Solver {
             last: None,
             last_max_acc,
             scratch_real: Vec::new(),
+            inflow: None,
         }
+    }
+
+    /// Adds an inflow and fills its buffer; returns the particles placed. Call before the
+    /// first step.
+    pub fn set_inflow(&mut self, mut inflow: Inflow) -> usize {
+        let placed = inflow.fill(&mut self.particles);
+        self.counts.injected += placed as u64;
+        self.counts.injected_mass += placed as Real * inflow.particle_mass();
+        self.inflow = Some(inflow);
+        placed
+    }
+
+    /// The inflow, if the scene has one.
+    pub fn inflow(&self) -> Option<&Inflow> {
+        self.inflow.as_ref()
     }
 
     /// The particles (sorted by cell; use `id` to follow one).
@@ -403,6 +425,13 @@ impl Solver {
         self.steps += 1;
         self.last = Some(report);
         self.check_and_remove(dt)?;
+        if let Some(f) = self.inflow.as_mut()
+            && f.active(self.time - dt)
+        {
+            let placed = f.advance(dt, &mut self.particles);
+            self.counts.injected += placed as u64;
+            self.counts.injected_mass += placed as Real * f.particle_mass();
+        }
         Ok(report)
     }
 
@@ -636,6 +665,7 @@ impl Solver {
         let dx = self.numerics.dx;
         let (rho0, band) = (self.eos.rho0, self.guards.max_density_deviation);
         let domain = self.domain;
+        let inlet = self.inflow.as_ref().filter(|f| f.active(self.time));
         let Particles { x, u, rho, .. } = &mut self.particles;
         x.par_iter_mut()
             .with_min_len(MIN_CHUNK)
@@ -645,9 +675,13 @@ impl Solver {
             .enumerate()
             .for_each(|(i, (((x, u), rho), flag))| {
                 let r = &rates[i];
-                // Kick, with the wall's tangential reaction.
+                // Kick, with the wall's tangential reaction; the inflow buffer moves as
+                // prescribed.
+                let buffered = inlet.is_some_and(|f| f.in_buffer(*x));
                 let mut v = *u + r.acc * dt;
-                if r.wall.touches() {
+                if buffered {
+                    v = inlet.map_or(v, |f| f.velocity());
+                } else if r.wall.touches() {
                     match friction[r.wall.owner as usize] {
                         BedFriction::None => {}
                         BedFriction::Coulomb { angle } => {
@@ -671,6 +705,7 @@ impl Solver {
                 // reach one: the acoustic and force limits keep a step's travel below
                 // C h + C² h = 0.31 h (defaults), so only wall neighbours are guarded.
                 if r.wall.touches()
+                    && !buffered
                     && let Some((p_new, v_new)) = boundary::guard(walls, p, v, min_gap)
                 {
                     p = p_new;
@@ -761,14 +796,15 @@ impl Solver {
             }
         }
         if let Some(i) = last_escape {
-            let share = self.counts.escaped as Real / self.initial_count.max(1) as Real;
+            let total = self.initial_count + self.counts.injected;
+            let share = self.counts.escaped as Real / total.max(1) as Real;
             if share > self.guards.max_escaped_fraction {
                 let (p, v) = (self.particles.x[i], self.particles.u[i]);
                 return Err(SolverError::Escaped {
                     step: self.steps,
                     time: self.time,
                     escaped: self.counts.escaped,
-                    total: self.initial_count,
+                    total,
                     share: 100.0 * share,
                     limit: 100.0 * self.guards.max_escaped_fraction,
                     id: self.particles.id[i],

@@ -65,6 +65,15 @@ impl RheologyConfig {
         }
     }
 
+    /// The speed below which the model treats material as a dead zone (m/s), where it has one
+    /// (Mohr–Coulomb: v_c).
+    pub fn critical_speed(&self) -> Option<Real> {
+        match self {
+            Self::MohrCoulomb(m) => Some(m.critical_speed),
+            Self::Newtonian(_) => None,
+        }
+    }
+
     /// Checks every parameter; the error names the key.
     pub fn validate(&self) -> Result<(), String> {
         match self {

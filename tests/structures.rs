@@ -1,0 +1,120 @@
+//! Structures: the load of a steady stream, the approaching flow at the probe, dead zones,
+//! velocity profiles, and the inflow that feeds them. Optimised builds (`[profile.test]`).
+
+mod common;
+
+use common::data_rows;
+
+/// Inviscid water fed at q = 90 kg/(s·m) in a stream 3 cm deep (V = 3 m/s, Fr = 5.5) onto a
+/// flat frictionless bed, turned upward by a tall wall 0.4 m downstream.
+const STREAM_ON_TALL_WALL: &str = r#"
+[terrain]
+points = [[0.0, 0.0], [0.6, 0.0]]
+upstream_wall = 0.1
+[material]
+density = 1000.0
+rheology = { kind = "newtonian" }
+[numerics]
+dx = 0.005
+sound_speed = 40.0
+[inflow]
+mass_rate = 90.0
+thickness = 0.03
+[[structure]]
+name = "tall wall"
+s = 0.4
+height = 1.0
+probe_distance = 0.2
+[end]
+time = 0.5
+[output]
+interval = 0.01
+snapshot_every = 0
+"#;
+
+#[test]
+fn a_steady_stream_turned_by_a_tall_wall_loads_it_with_its_momentum_flux() {
+    let (outcome, dir) = common::run(STREAM_ON_TALL_WALL, 2);
+    assert!(outcome.failure.is_none(), "{:?}", outcome.failure);
+    let loads = data_rows(&std::fs::read_to_string(dir.path().join("structures.csv")).unwrap());
+    let probes = data_rows(&std::fs::read_to_string(dir.path().join("probes.csv")).unwrap());
+    assert_eq!(loads.len(), probes.len());
+    // The stream reaches the wall at t_a; it is turned up the wall and, rising against gravity
+    // at V, starts to fall back onto the wall's foot after about V/g. In between the stream
+    // arriving at the probe is steady and the wall turns it fully: the momentum balance of a
+    // control volume around the wall gives F = ρ h V² + ½ ρ g cos θ h² (DESIGN.md §4).
+    // The first 0.05 s after arrival (the surge's front and its impact) are left out.
+    let g = 9.81;
+    let t_a = loads
+        .iter()
+        .find(|r| r[3] > 1.0)
+        .expect("the stream arrives")[0];
+    let (t0, t1) = (t_a + 0.05, t_a + 3.0 / g);
+    let window: Vec<usize> = (0..loads.len())
+        .filter(|&i| loads[i][0] >= t0 && loads[i][0] <= t1)
+        .collect();
+    assert!(window.len() >= 15, "{} samples in the window", window.len());
+    let mean =
+        |f: &dyn Fn(usize) -> f64| window.iter().map(|&i| f(i)).sum::<f64>() / window.len() as f64;
+    // structures.csv: t, fx, fz, normal, particles, pmax; probes.csv: t, depth, density, v, Fr.
+    let force = mean(&|i| loads[i][3]);
+    let (h, rho, v) = (
+        mean(&|i| probes[i][1]),
+        mean(&|i| probes[i][2]),
+        mean(&|i| probes[i][3]),
+    );
+    // The probe sees the stream the inlet makes: 3 cm at 3 m/s (one particle layer, Δx/h = 17 %,
+    // is the resolution of the depth; the speed is prescribed at the inlet).
+    assert!(
+        (h - 0.03).abs() < 0.005 && (v - 3.0).abs() < 0.1,
+        "h = {h}, v = {v}"
+    );
+    let expected = rho * h * v * v + 0.5 * rho * g * h * h;
+    let rel = (force - expected) / expected;
+    eprintln!(
+        "F = {force:.1} N/m over {t0:.2}–{t1:.2} s, ρhv² + ½ρgh² = {expected:.1} N/m ({:+.1} %)",
+        100.0 * rel
+    );
+    // The issue's band: 10 %.
+    assert!(
+        rel.abs() < 0.10,
+        "F = {force:.1} N/m against {expected:.1} N/m"
+    );
+    let froude = v / (g * h).sqrt();
+    let k = force / h / (rho * v * v);
+    let k_balance = 1.0 + 1.0 / (2.0 * froude * froude);
+    assert!(
+        ((k - k_balance) / k_balance).abs() < 0.10,
+        "k = {k:.3} against 1 + 1/(2Fr²) = {k_balance:.3}"
+    );
+}
+
+#[test]
+fn the_inflow_enters_at_its_mass_rate_and_is_counted_in_the_mass_balance() {
+    let (outcome, dir) = common::run(STREAM_ON_TALL_WALL, 2);
+    let s = &outcome.summary;
+    let series = data_rows(&std::fs::read_to_string(dir.path().join("timeseries.csv")).unwrap());
+    // timeseries.csv column 12 is the injected mass. Between any two rows the inlet adds
+    // q Δt, to within one column of particles (rows × ρ₀ Δx²).
+    let column = 6.0 * 1000.0 * 0.005 * 0.005;
+    let (a, b) = (&series[5], series.last().unwrap());
+    let added = b[12] - a[12];
+    let expected = 90.0 * (b[0] - a[0]);
+    assert!(
+        (added - expected).abs() <= column,
+        "{added} kg/m entered, expected {expected}"
+    );
+    assert_eq!(s.mass_balance.initial_kg_per_m, 0.0);
+    assert!(
+        s.mass_balance.relative_error.abs() < 1e-12,
+        "{:?}",
+        s.mass_balance
+    );
+    let inflow = s
+        .derived
+        .inflow
+        .as_ref()
+        .expect("inflow in the derived numerics");
+    assert_eq!(inflow.rows, 6);
+    assert!((inflow.speed_m_s - 3.0).abs() < 1e-12);
+}
