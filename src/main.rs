@@ -32,6 +32,16 @@ enum Command {
         /// No progress bar, no start-up report.
         #[arg(short, long)]
         quiet: bool,
+        /// Do not draw the plots and the HTML report at the end (`talus report` makes them
+        /// later).
+        #[arg(long)]
+        no_report: bool,
+    },
+    /// Rebuild the plots (PNG and SVG) and `report.html` of a finished run from its files,
+    /// without re-running.
+    Report {
+        /// The run directory.
+        run_dir: PathBuf,
     },
     /// Sample a DEM along a flow path: the profile z(s) as CSV, and optionally a plot.
     Profile {
@@ -72,12 +82,29 @@ fn main() -> ExitCode {
                 ExitCode::from(if input { 2 } else { 3 })
             }
         },
+        Command::Report { run_dir } => match talus::output::report::write(&run_dir) {
+            Ok(files) => {
+                eprintln!(
+                    "report: {} ({} plots in {})",
+                    files.html.display(),
+                    files.plots.len(),
+                    run_dir.join("plots").display()
+                );
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: report of {}: {e}", run_dir.display());
+                let input = !matches!(e, talus::output::report::ReportError::Output(_));
+                ExitCode::from(if input { 2 } else { 3 })
+            }
+        },
         Command::Run {
             scenario,
             out,
             threads,
             quiet,
-        } => match run(scenario, out, threads, quiet) {
+            no_report,
+        } => match run(scenario, out, threads, quiet, no_report) {
             Ok(code) => code,
             Err(e) => {
                 eprintln!("error: {e:#}");
@@ -144,6 +171,7 @@ fn run(
     out: Option<PathBuf>,
     threads: usize,
     quiet: bool,
+    no_report: bool,
 ) -> anyhow::Result<ExitCode> {
     let scene = prepare(&scenario)?;
     let out_dir = out.unwrap_or_else(|| {
@@ -236,6 +264,14 @@ fn run(
             s.particles.escaped
         );
         eprintln!("  results in {}", out_dir.display());
+    }
+    if !no_report {
+        // Also after a failed run: the report says why it stopped.
+        let files = talus::output::report::write(&out_dir)
+            .with_context(|| format!("drawing the report of {}", out_dir.display()))?;
+        if !quiet {
+            eprintln!("  report: {}", files.html.display());
+        }
     }
     if let Some(e) = &outcome.failure {
         eprintln!("error: the run stopped: {e}");

@@ -412,3 +412,115 @@ fn profile_command_writes_the_profile_and_its_plot() {
         "{e}"
     );
 }
+
+/// Width and height of a PNG, from its IHDR chunk.
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    assert_eq!(&bytes[1..4], b"PNG", "not a PNG");
+    let be = |k: usize| u32::from_be_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
+    (be(16), be(20))
+}
+
+#[test]
+fn a_run_draws_its_plots_and_report_and_talus_report_rebuilds_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = TINY.replace(
+        "[end]",
+        "[[station]]\ns = 0.15\ntimes = [0.02]\nwindow = [0.02, 0.05]\n[end]",
+    );
+    write(dir.path(), "tiny.toml", &scenario);
+    let out = talus(&["run", "tiny.toml", "-o", "out", "--quiet"], dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = dir.path().join("out");
+    // The measurement tables carry their definitions.
+    for (file, defines) in [
+        ("probes.csv", "w1_velocity_m_s: depth-averaged velocity"),
+        ("dead_zones.csv", "w1_length_m: dead-zone length"),
+        (
+            "velocity_profiles.csv",
+            "eta_m: height of the layer's centre",
+        ),
+    ] {
+        let text = std::fs::read_to_string(run.join(file)).unwrap();
+        assert!(text.contains(defines), "{file} lacks `{defines}`");
+        assert!(
+            !common::data_rows_mixed(&text).is_empty(),
+            "{file} has no rows"
+        );
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
+    let a = &summary["structures"][0]["assessment"];
+    for key in [
+        "k_peak",
+        "k_momentum_balance",
+        "probe_s_m",
+        "dead_zone_max_length_m",
+        "loaded_duration_s",
+    ] {
+        assert!(a.get(key).is_some(), "summary lacks assessment.{key}");
+    }
+    // Every plot exists as SVG (text as paths: no system font needed) and as a PNG of the
+    // stated size that is not blank.
+    let plots = run.join("plots");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&plots).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "png") {
+            n += 1;
+            let bytes = std::fs::read(&path).unwrap();
+            assert_eq!(png_size(&bytes), (960, 540), "{}", path.display());
+            let img = resvg::tiny_skia::Pixmap::decode_png(&bytes).unwrap();
+            let inked = img.pixels().iter().filter(|p| p.red() < 128).count();
+            assert!(
+                inked > 1000,
+                "{} is nearly blank ({inked} dark pixels)",
+                path.display()
+            );
+            let svg = std::fs::read_to_string(path.with_extension("svg")).unwrap();
+            assert!(
+                svg.contains("<path") && !svg.contains("<text"),
+                "{}",
+                path.display()
+            );
+        }
+    }
+    assert!(n >= 8, "{n} plots");
+    let html = std::fs::read_to_string(run.join("report.html")).unwrap();
+    for section in talus::output::report::SECTIONS {
+        assert!(
+            html.contains(&format!("<h2>{section}</h2>")),
+            "report lacks {section}"
+        );
+    }
+    assert_eq!(html.matches("data:image/png;base64,").count(), n);
+    assert!(
+        html.contains("Rankine"),
+        "the report states the model's limits"
+    );
+    // `talus report` rebuilds the same report from the files alone.
+    std::fs::remove_file(run.join("report.html")).unwrap();
+    std::fs::remove_dir_all(&plots).unwrap();
+    let summary_before = std::fs::read_to_string(run.join("summary.json")).unwrap();
+    let out = talus(&["report", "out"], dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(run.join("report.html")).unwrap(),
+        html
+    );
+    assert_eq!(
+        std::fs::read_to_string(run.join("summary.json")).unwrap(),
+        summary_before
+    );
+    // A run directory without a summary is named in the error.
+    let out = talus(&["report", "nowhere"], dir.path());
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("summary.json"));
+}

@@ -13,7 +13,9 @@
 //! - [`resolved`] writes `scenario.resolved.toml`, the scenario with every default filled in.
 
 pub mod envelopes;
+pub mod plot;
 pub mod profile;
+pub mod report;
 pub mod resolved;
 pub mod structures;
 pub mod summary;

@@ -41,3 +41,12 @@ pub fn data_rows(text: &str) -> Vec<Vec<f64>> {
         .map(|l| l.split(',').map(|v| v.parse().expect("a number")).collect())
         .collect()
 }
+
+/// The data rows of a talus CSV as cells (for tables with text columns).
+pub fn data_rows_mixed(text: &str) -> Vec<Vec<String>> {
+    text.lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}

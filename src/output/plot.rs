@@ -1,0 +1,451 @@
+//! Charts drawn as SVG and rendered to PNG with the font shipped in `assets/fonts` (DejaVu
+//! Sans, its licence beside it): no system font is used, so a plot looks the same on every
+//! machine. The SVG written to disk has its text converted to paths.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::Arc;
+
+use super::OutputError;
+use crate::math::Real;
+
+/// The shipped font.
+const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+/// Its family name, as the SVG names it.
+const FAMILY: &str = "DejaVu Sans";
+
+/// Width and height of every chart (px).
+pub const WIDTH: u32 = 960;
+pub const HEIGHT: u32 = 540;
+
+/// Colours of successive series (Okabe–Ito, readable by colour-blind readers).
+const PALETTE: [&str; 7] = [
+    "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000",
+];
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Style {
+    /// A polyline.
+    Line,
+    /// A dashed polyline.
+    Dashed,
+    /// Dots, each coloured by its value (`Series::values`) on the chart's colour scale.
+    Dots,
+}
+
+/// One series of a chart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Legend text.
+    pub name: String,
+    /// Points (x, y) in data units; NaN points break a line.
+    pub points: Vec<(Real, Real)>,
+    /// Per-point values for `Style::Dots`.
+    pub values: Vec<Real>,
+    /// How it is drawn.
+    pub style: Style,
+}
+
+impl Series {
+    /// A line series.
+    pub fn line(name: impl Into<String>, points: Vec<(Real, Real)>) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            values: Vec::new(),
+            style: Style::Line,
+        }
+    }
+    /// A dashed line series.
+    pub fn dashed(name: impl Into<String>, points: Vec<(Real, Real)>) -> Self {
+        Self {
+            style: Style::Dashed,
+            ..Self::line(name, points)
+        }
+    }
+}
+
+/// A chart: axes, series, legend, and a colour bar when a series is coloured by value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chart {
+    /// Title above the plot.
+    pub title: String,
+    /// Axis labels, with units.
+    pub x_label: String,
+    pub y_label: String,
+    /// The series.
+    pub series: Vec<Series>,
+    /// Label of the colour scale of `Style::Dots` series.
+    pub colour_label: String,
+    /// Equal scales on both axes (a terrain profile).
+    pub equal_aspect: bool,
+}
+
+impl Chart {
+    /// An empty chart.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            series: Vec::new(),
+            colour_label: String::new(),
+            equal_aspect: false,
+        }
+    }
+
+    /// The chart as SVG text (with `<text>` elements in the shipped font's family).
+    pub fn to_svg(&self) -> String {
+        let (w, h) = (WIDTH as Real, HEIGHT as Real);
+        let dots = self.series.iter().any(|s| s.style == Style::Dots);
+        let (left, right, top, bottom) = (90.0, if dots { 150.0 } else { 30.0 }, 50.0, 70.0);
+        let finite = |v: &Real| v.is_finite();
+        let xs: Vec<Real> = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.0))
+            .filter(finite)
+            .collect();
+        let ys: Vec<Real> = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .filter(finite)
+            .collect();
+        let (mut x0, mut x1) = range(&xs);
+        let (mut y0, mut y1) = range(&ys);
+        let (pw, ph) = (w - left - right, h - top - bottom);
+        if self.equal_aspect {
+            // Widen the narrower range so that a metre is as long on both axes.
+            let scale = ((x1 - x0) / pw).max((y1 - y0) / ph);
+            let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+            (x0, x1) = (cx - 0.5 * scale * pw, cx + 0.5 * scale * pw);
+            (y0, y1) = (cy - 0.5 * scale * ph, cy + 0.5 * scale * ph);
+        }
+        let (xt, yt) = (ticks(x0, x1), ticks(y0, y1));
+        if !self.equal_aspect {
+            (x0, x1) = (x0.min(xt[0]), x1.max(*xt.last().unwrap_or(&x1)));
+            (y0, y1) = (y0.min(yt[0]), y1.max(*yt.last().unwrap_or(&y1)));
+        }
+        let sx = |x: Real| left + (x - x0) / (x1 - x0) * pw;
+        let sy = |y: Real| top + ph - (y - y0) / (y1 - y0) * ph;
+        let mut s = String::new();
+        let _ = write!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="{FAMILY}">"#
+        );
+        let _ = write!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
+        let _ = write!(
+            s,
+            r#"<text x="{}" y="30" font-size="20" text-anchor="middle">{}</text>"#,
+            left + 0.5 * pw,
+            esc(&self.title)
+        );
+        // Grid and ticks.
+        for &t in xt.iter().filter(|t| **t >= x0 && **t <= x1) {
+            let x = sx(t);
+            let _ = write!(
+                s,
+                r##"<line x1="{x:.1}" y1="{top}" x2="{x:.1}" y2="{:.1}" stroke="#dddddd"/><text x="{x:.1}" y="{:.1}" font-size="14" text-anchor="middle">{}</text>"##,
+                top + ph,
+                top + ph + 20.0,
+                tick_label(t)
+            );
+        }
+        for &t in yt.iter().filter(|t| **t >= y0 && **t <= y1) {
+            let y = sy(t);
+            let _ = write!(
+                s,
+                r##"<line x1="{left}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#dddddd"/><text x="{:.1}" y="{:.1}" font-size="14" text-anchor="end">{}</text>"##,
+                left + pw,
+                left - 8.0,
+                y + 5.0,
+                tick_label(t)
+            );
+        }
+        let _ = write!(
+            s,
+            r#"<rect x="{left}" y="{top}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
+        );
+        let _ = write!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" font-size="16" text-anchor="middle">{}</text>"#,
+            left + 0.5 * pw,
+            h - 20.0,
+            esc(&self.x_label)
+        );
+        let _ = write!(
+            s,
+            r#"<text x="22" y="{:.1}" font-size="16" text-anchor="middle" transform="rotate(-90 22 {:.1})">{}</text>"#,
+            top + 0.5 * ph,
+            top + 0.5 * ph,
+            esc(&self.y_label)
+        );
+        // Series, clipped to the plot area.
+        let _ = write!(
+            s,
+            r#"<clipPath id="plot"><rect x="{left}" y="{top}" width="{pw}" height="{ph}"/></clipPath><g clip-path="url(#plot)">"#
+        );
+        let values: Vec<Real> = self
+            .series
+            .iter()
+            .filter(|s| s.style == Style::Dots)
+            .flat_map(|s| s.values.iter().copied())
+            .filter(finite)
+            .collect();
+        let (v0, v1) = range(&values);
+        let mut colour_index = 0;
+        let mut legend = Vec::new();
+        for series in &self.series {
+            match series.style {
+                Style::Line | Style::Dashed => {
+                    // Unnamed lines are scenery (terrain, walls): dark grey.
+                    let colour = if series.name.is_empty() {
+                        "#444444"
+                    } else {
+                        colour_index += 1;
+                        PALETTE[(colour_index - 1) % PALETTE.len()]
+                    };
+                    let dash = if series.style == Style::Dashed {
+                        r#" stroke-dasharray="8 5""#
+                    } else {
+                        ""
+                    };
+                    let mut d = String::new();
+                    let mut pen_up = true;
+                    for &(x, y) in &series.points {
+                        if !(x.is_finite() && y.is_finite()) {
+                            pen_up = true;
+                            continue;
+                        }
+                        let _ = write!(
+                            d,
+                            "{}{:.2} {:.2} ",
+                            if pen_up { "M" } else { "L" },
+                            sx(x),
+                            sy(y)
+                        );
+                        pen_up = false;
+                    }
+                    if !d.is_empty() {
+                        let _ = write!(
+                            s,
+                            r#"<path d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"#
+                        );
+                    }
+                    if !series.name.is_empty() {
+                        legend.push((series.name.clone(), colour, series.style));
+                    }
+                }
+                Style::Dots => {
+                    for (k, &(x, y)) in series.points.iter().enumerate() {
+                        if !(x.is_finite() && y.is_finite()) {
+                            continue;
+                        }
+                        let v = series.values.get(k).copied().unwrap_or(v0);
+                        let _ = write!(
+                            s,
+                            r#"<circle cx="{:.1}" cy="{:.1}" r="1.6" fill="{}"/>"#,
+                            sx(x),
+                            sy(y),
+                            colour_map((v - v0) / (v1 - v0).max(1e-300))
+                        );
+                    }
+                }
+            }
+        }
+        s.push_str("</g>");
+        // Legend, top right inside the plot.
+        for (k, (name, colour, style)) in legend.iter().enumerate() {
+            let y = top + 20.0 + 22.0 * k as Real;
+            let x = left + pw - 250.0;
+            let dash = if *style == Style::Dashed {
+                r#" stroke-dasharray="8 5""#
+            } else {
+                ""
+            };
+            let _ = write!(
+                s,
+                r#"<rect x="{:.1}" y="{:.1}" width="245" height="22" fill="white" fill-opacity="0.8"/><line x1="{x:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="2"{dash}/><text x="{:.1}" y="{:.1}" font-size="13">{}</text>"#,
+                x - 5.0,
+                y - 12.0,
+                x + 30.0,
+                x + 38.0,
+                y + 5.0,
+                esc(name)
+            );
+        }
+        if dots {
+            // Colour bar.
+            let (bx, by, bh) = (left + pw + 30.0, top, ph);
+            for k in 0..50 {
+                let f = k as Real / 49.0;
+                let _ = write!(
+                    s,
+                    r#"<rect x="{bx:.1}" y="{:.1}" width="20" height="{:.1}" fill="{}"/>"#,
+                    by + bh * (1.0 - f) - bh / 50.0,
+                    bh / 50.0 + 0.5,
+                    colour_map(f)
+                );
+            }
+            for (f, v) in [(0.0, v0), (0.5, 0.5 * (v0 + v1)), (1.0, v1)] {
+                let _ = write!(
+                    s,
+                    r#"<text x="{:.1}" y="{:.1}" font-size="13">{}</text>"#,
+                    bx + 26.0,
+                    by + bh * (1.0 - f) + 5.0,
+                    tick_label(v)
+                );
+            }
+            let _ = write!(
+                s,
+                r#"<text x="{:.1}" y="{:.1}" font-size="14" text-anchor="middle" transform="rotate(-90 {:.1} {:.1})">{}</text>"#,
+                bx + 95.0,
+                by + 0.5 * bh,
+                bx + 95.0,
+                by + 0.5 * bh,
+                esc(&self.colour_label)
+            );
+        }
+        s.push_str("</svg>\n");
+        s
+    }
+
+    /// Writes `<stem>.svg` (text as paths) and `<stem>.png` (WIDTH × HEIGHT).
+    pub fn write(&self, stem: &Path) -> Result<(), OutputError> {
+        let (svg, png) = render(&self.to_svg(), stem)?;
+        let svg_path = stem.with_extension("svg");
+        std::fs::write(&svg_path, svg).map_err(OutputError::at(&svg_path))?;
+        let png_path = stem.with_extension("png");
+        std::fs::write(&png_path, png).map_err(OutputError::at(&png_path))?;
+        Ok(())
+    }
+}
+
+/// Parses `svg` with the shipped font only; returns the SVG with its text as paths, and PNG
+/// bytes.
+pub fn render(svg: &str, stem: &Path) -> Result<(String, Vec<u8>), OutputError> {
+    let fail = |message: String| OutputError {
+        path: stem.with_extension("png"),
+        source: std::io::Error::other(message),
+    };
+    let mut db = resvg::usvg::fontdb::Database::new();
+    db.load_font_data(FONT.to_vec());
+    let opt = resvg::usvg::Options {
+        font_family: FAMILY.to_string(),
+        fontdb: Arc::new(db),
+        ..Default::default()
+    };
+    let tree = resvg::usvg::Tree::from_str(svg, &opt).map_err(|e| fail(e.to_string()))?;
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(WIDTH, HEIGHT)
+        .ok_or_else(|| fail("cannot allocate the image".into()))?;
+    resvg::render(
+        &tree,
+        resvg::tiny_skia::Transform::default(),
+        &mut pixmap.as_mut(),
+    );
+    let png = pixmap.encode_png().map_err(|e| fail(e.to_string()))?;
+    let flat = tree.to_string(&resvg::usvg::WriteOptions::default());
+    Ok((flat, png))
+}
+
+fn range(v: &[Real]) -> (Real, Real) {
+    let lo = v.iter().copied().fold(Real::INFINITY, Real::min);
+    let hi = v.iter().copied().fold(Real::NEG_INFINITY, Real::max);
+    if !lo.is_finite() || !hi.is_finite() {
+        return (0.0, 1.0);
+    }
+    if hi - lo < 1e-12 * lo.abs().max(1e-12) {
+        let pad = 0.5 * lo.abs().max(1e-3);
+        return (lo - pad, hi + pad);
+    }
+    (lo, hi)
+}
+
+/// Round tick positions covering [a, b]: steps of 1, 2 or 5 × 10ⁿ, about six ticks.
+fn ticks(a: Real, b: Real) -> Vec<Real> {
+    let raw = (b - a) / 6.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let first = (a / step).floor() as i64;
+    let last = (b / step).ceil() as i64;
+    (first..=last).map(|k| k as Real * step).collect()
+}
+
+fn tick_label(v: Real) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        format!("{v:.1e}")
+    } else {
+        let s = format!("{v:.4}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    }
+}
+
+/// A perceptually ordered colour map from dark blue (0) through green to yellow (1).
+fn colour_map(f: Real) -> String {
+    const STOPS: [(Real, [u8; 3]); 5] = [
+        (0.0, [68, 1, 84]),
+        (0.25, [59, 82, 139]),
+        (0.5, [33, 145, 140]),
+        (0.75, [94, 201, 98]),
+        (1.0, [253, 231, 37]),
+    ];
+    let f = if f.is_finite() {
+        f.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let k = STOPS.iter().position(|s| s.0 >= f).unwrap_or(4).max(1);
+    let (a, b) = (STOPS[k - 1], STOPS[k]);
+    let t = (f - a.0) / (b.0 - a.0);
+    let c: Vec<u8> = (0..3)
+        .map(|i| (a.1[i] as Real + t * (b.1[i] as Real - a.1[i] as Real)).round() as u8)
+        .collect();
+    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_and_cover_the_range() {
+        let t = ticks(0.13, 2.87);
+        assert!(t[0] <= 0.13 && *t.last().unwrap() >= 2.87);
+        assert!(
+            t.windows(2).all(|w| ((w[1] - w[0]) - 0.5).abs() < 1e-12),
+            "{t:?}"
+        );
+    }
+
+    #[test]
+    fn a_chart_renders_text_as_paths_without_system_fonts() {
+        let mut c = Chart::new("title", "x (m)", "y (m)");
+        c.series
+            .push(Series::line("a", vec![(0.0, 0.0), (1.0, 2.0)]));
+        let (svg, png) = render(&c.to_svg(), Path::new("t")).unwrap();
+        assert!(!svg.contains("<text"), "text left as text");
+        assert!(svg.contains("<path"));
+        assert_eq!(&png[1..4], b"PNG");
+    }
+}
