@@ -10,16 +10,18 @@
 //! scenario → terrain → walls → particles → step loop → measurements → outputs
 //!
 //! - [`scenario`]: the TOML scenario file (serde, validated, defaults filled) and what it
-//!   builds: profile, structures, release block, solver.
+//!   builds: profile, structures, release blocks, inflow, solver.
 //! - [`terrain`]: DEM rasters and flow paths, their profile z(s) (Eq. 24), and the tagged
 //!   wall segments with their binned index and exact distance queries.
 //! - [`sph`]: kernel (Eq. 1), neighbour cells, particles (structure of arrays), equation of
 //!   state (Eq. 15), rheologies behind one trait (Eqs. 9–12), wall forces (Eqs. 16, 21), time
-//!   step and the step loop (Eqs. 4–8).
-//! - [`measure`]: what is read off the particles (front, speeds, energy, mass balance). It never
+//!   step, the inflow buffer and the step loop (Eqs. 4–8).
+//! - [`measure`]: what is read off the particles (front, speeds, energy, mass balance, loads on
+//!   structures, the approaching flow at a probe, dead zones, velocity profiles). It never
 //!   changes the solver.
-//! - [`output`]: one module per file format (CSV time series, summary JSON, VTK snapshots,
-//!   resolved scenario, profile CSV and SVG).
+//! - [`output`]: one module per file format (CSV time series and tables, summary JSON, VTK
+//!   snapshots, resolved scenario, profile CSV and SVG, plots as SVG and PNG in the shipped
+//!   font, the HTML report).
 //! - [`run`]: drives a scenario from start to end and writes the run directory.
 //!
 //! ## Units and axes
