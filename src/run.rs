@@ -307,6 +307,7 @@ struct Observers {
     dead_history: Vec<Vec<DeadZone>>,
     stations: Vec<StationPlan>,
     profiles: Option<TableWriter>,
+    face_pressure: Option<TableWriter>,
 }
 
 impl Observers {
@@ -345,8 +346,19 @@ impl Observers {
             .rest_speed
             .or(scenario.material.rheology.critical_speed())
             .unwrap_or(DEFAULT_REST_SPEED);
-        let (mut probes, mut dead_zones) = (None, None);
+        let (mut probes, mut dead_zones, mut face_pressure) = (None, None, None);
         if !structures.is_empty() {
+            face_pressure = Some(TableWriter::create(
+                &dir.join("face_pressure.csv"),
+                "talus pressure distribution over the height of each structure's face, per output time",
+                &["the face is the structure's most loaded segment; it is cut into bands one particle spacing long from its lower end; a band's pressure is the normal force of the particles nearest to it over the band's length".to_string()],
+                &[
+                    ("t_s".into(), "simulated time (s)".into()),
+                    ("structure".into(), "structure name".into()),
+                    ("along_face_m".into(), "distance along the face from its lower end to the band's centre (m)".into()),
+                    ("pressure_Pa".into(), "pressure on the band (Pa)".into()),
+                ],
+            )?);
             let names: Vec<&str> = wall_names.iter().map(String::as_str).collect();
             let mut cols = vec![("t_s".to_string(), "simulated time (s)".to_string())];
             let mut notes = Vec::new();
@@ -447,12 +459,20 @@ impl Observers {
             dead_history: Vec::new(),
             stations,
             profiles,
+            face_pressure,
         })
     }
 
     /// Measures the solver's state (reading it only) and appends the rows.
     fn observe(&mut self, solver: &crate::sph::Solver) -> Result<FlowRecord, OutputError> {
-        let r = FlowRecord::measure(solver);
+        let mut r = FlowRecord::measure(solver);
+        if let Some(prev) = self.records.last()
+            && r.time > prev.time
+            && r.front.is_finite()
+            && prev.front.is_finite()
+        {
+            r.front_speed = (r.front - prev.front) / (r.time - prev.time);
+        }
         let t = solver.time();
         self.tracker.observe(&r);
         self.records.push(r);
@@ -461,6 +481,18 @@ impl Observers {
         if let Some(w) = self.loads.as_mut() {
             let loads = structure_loads(solver);
             w.append(t, &loads)?;
+            if let Some(fp) = self.face_pressure.as_mut() {
+                for l in loads.iter().take(self.structures.len()) {
+                    for (z, p) in &l.pressure_profile {
+                        fp.append(&[
+                            t.to_string(),
+                            l.name.replace(',', ";"),
+                            z.to_string(),
+                            p.to_string(),
+                        ])?;
+                    }
+                }
+            }
             self.load_history.push((t, loads));
         }
         if let Some(w) = self.probes.as_mut() {

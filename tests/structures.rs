@@ -93,12 +93,18 @@ fn a_steady_stream_turned_by_a_tall_wall_loads_it_with_its_momentum_flux() {
 fn the_inflow_enters_at_its_mass_rate_and_is_counted_in_the_mass_balance() {
     let (outcome, dir) = common::run(STREAM_ON_TALL_WALL, 2);
     let s = &outcome.summary;
-    let series = data_rows(&std::fs::read_to_string(dir.path().join("timeseries.csv")).unwrap());
-    // timeseries.csv column 12 is the injected mass. Between any two rows the inlet adds
+    let text = std::fs::read_to_string(dir.path().join("timeseries.csv")).unwrap();
+    let header = text.lines().find(|l| !l.starts_with('#')).unwrap();
+    let injected = header
+        .split(',')
+        .position(|c| c == "injected_mass_kg_per_m")
+        .expect("an injected-mass column");
+    let series = data_rows(&text);
+    // Between any two rows the inlet adds
     // q Δt, to within one column of particles (rows × ρ₀ Δx²).
     let column = 6.0 * 1000.0 * 0.005 * 0.005;
     let (a, b) = (&series[5], series.last().unwrap());
-    let added = b[12] - a[12];
+    let added = b[injected] - a[injected];
     let expected = 90.0 * (b[0] - a[0]);
     assert!(
         (added - expected).abs() <= column,

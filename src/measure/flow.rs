@@ -23,6 +23,9 @@ pub struct FlowRecord {
     /// Front chainage (m): the largest x of a particle with at least
     /// [`MATERIAL_NEIGHBOURS`] neighbours within 2h; NaN when there is none.
     pub front: Real,
+    /// Front speed (m/s): the change of `front` since the previous output time over the time
+    /// between them; 0 at the first. Filled in by the run, which keeps the previous record.
+    pub front_speed: Real,
     /// Largest particle speed (m/s).
     pub max_speed: Real,
     /// Kinetic energy Σ ½ m |u|² (J/m).
@@ -75,6 +78,7 @@ impl FlowRecord {
             dt: solver.last_step().map_or(0.0, |s| s.dt),
             particles: p.len(),
             front,
+            front_speed: 0.0,
             max_speed: vmax2.sqrt(),
             kinetic_energy: ke,
             potential_energy: pe,

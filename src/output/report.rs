@@ -134,6 +134,7 @@ pub fn write(dir: &Path) -> Result<ReportFiles, ReportError> {
     let dead = Table::read(&dir.join("dead_zones.csv"))?;
     let profiles = Table::read(&dir.join("velocity_profiles.csv"))?;
     let envelopes = Table::read(&dir.join("envelopes.csv"))?;
+    let face = Table::read(&dir.join("face_pressure.csv"))?;
     let plots_dir = dir.join("plots");
     std::fs::create_dir_all(&plots_dir).map_err(super::OutputError::at(&plots_dir))?;
 
@@ -240,6 +241,35 @@ pub fn write(dir: &Path) -> Result<ReportFiles, ReportError> {
             "structure_force".into(),
             "Normal force on each structure against time".into(),
             f,
+        ));
+    }
+
+    if let Some(face) = &face {
+        let mut c = Chart::new(
+            "Pressure over the face's height at the peak normal force",
+            "pressure (Pa)",
+            "distance along the face from its foot (m)",
+        );
+        let (t, st) = (face.numbers("t_s"), face.column("structure"));
+        let (z, p) = (face.numbers("along_face_m"), face.numbers("pressure_Pa"));
+        for s in structures.iter().filter(|s| s["assessment"].is_object()) {
+            let name = s["name"].as_str().unwrap_or("");
+            let Some(peak) = s["peak_time_s"].as_f64() else {
+                continue;
+            };
+            let pts: Vec<(Real, Real)> = (0..face.rows.len())
+                .filter(|&k| {
+                    st.is_some_and(|c| face.rows[k][c] == name) && (t[k] - peak).abs() < 1e-9
+                })
+                .map(|k| (p[k], z[k]))
+                .collect();
+            c.series
+                .push(Series::line(format!("{name} at t = {peak} s"), pts));
+        }
+        charts.push((
+            "structure_pressure_profile".into(),
+            "Pressure distribution over each structure's face at its peak normal force".into(),
+            c,
         ));
     }
 

@@ -16,6 +16,10 @@ pub const COLUMNS: &[(&str, &str)] = &[
         "front_s_m",
         "front chainage (m): largest s of a particle with at least MATERIAL neighbours within 2h",
     ),
+    (
+        "front_speed_m_s",
+        "front speed (m/s): change of front_s_m since the previous row over the time between them; 0 in the first row",
+    ),
     ("max_speed_m_s", "largest particle speed (m/s)"),
     (
         "kinetic_energy_J_per_m",
@@ -76,12 +80,13 @@ impl TimeseriesWriter {
     /// Appends one row.
     pub fn append(&mut self, r: &FlowRecord) -> Result<(), OutputError> {
         let row = format!(
-            "{},{},{:e},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{:e},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             r.time,
             r.steps,
             r.dt,
             r.particles,
             r.front,
+            r.front_speed,
             r.max_speed,
             r.kinetic_energy,
             r.potential_energy,
