@@ -23,6 +23,8 @@
 //!   snapshots, resolved scenario, profile CSV and SVG, plots as SVG and PNG in the shipped
 //!   font, the HTML report).
 //! - [`run`]: drives a scenario from start to end and writes the run directory.
+//! - [`validate`]: the verification and validation cases against their references
+//!   (`talus validate`).
 //!
 //! ## Units and axes
 //!
@@ -43,3 +45,4 @@ pub mod run;
 pub mod scenario;
 pub mod sph;
 pub mod terrain;
+pub mod validate;

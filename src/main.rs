@@ -37,6 +37,19 @@ enum Command {
         #[arg(long)]
         no_report: bool,
     },
+    /// Run the verification and validation cases against their references and write a
+    /// validation report; exit 1 when a result leaves its band.
+    Validate {
+        /// The CI-sized subset (a few minutes) instead of the whole set.
+        #[arg(long)]
+        quick: bool,
+        /// Report directory. Default: validation/quick or validation/full.
+        #[arg(short, long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+    },
     /// Rebuild the plots (PNG and SVG) and `report.html` of a finished run from its files,
     /// without re-running.
     Report {
@@ -82,6 +95,42 @@ fn main() -> ExitCode {
                 ExitCode::from(if input { 2 } else { 3 })
             }
         },
+        Command::Validate {
+            quick,
+            out,
+            threads,
+        } => {
+            let dir = out.unwrap_or_else(|| {
+                PathBuf::from("validation").join(if quick { "quick" } else { "full" })
+            });
+            let mut progress = |case: &str| eprintln!("  case {case} …");
+            match talus::validate::validate(&dir, !quick, threads, &mut progress) {
+                Ok(v) => {
+                    for c in &v.checks {
+                        let mark = match c.pass {
+                            Some(true) => "pass",
+                            Some(false) => "FAIL",
+                            None => "info",
+                        };
+                        eprintln!(
+                            "  [{mark}] {}: {} — talus {} against {} ({}; band {})",
+                            c.case, c.quantity, c.result, c.reference, c.difference, c.band
+                        );
+                    }
+                    eprintln!("report: {}", v.report.display());
+                    if v.passed() {
+                        ExitCode::SUCCESS
+                    } else {
+                        eprintln!("error: a result left its band");
+                        ExitCode::from(1)
+                    }
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(3)
+                }
+            }
+        }
         Command::Report { run_dir } => match talus::output::report::write(&run_dir) {
             Ok(files) => {
                 eprintln!(

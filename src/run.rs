@@ -62,6 +62,8 @@ pub struct RunOutcome {
     pub failure: Option<SolverError>,
     /// The time series, as written.
     pub records: Vec<FlowRecord>,
+    /// The particles at the end: (x, z, velocity along x) (m, m, m/s), in the solver's order.
+    pub final_particles: Vec<(Real, Real, Real)>,
 }
 
 /// Loads and builds a scene from a scenario file.
@@ -263,10 +265,15 @@ fn run_in_pool(
     };
     crate::output::envelopes::write(&dir.join("envelopes.csv"), &envelopes)?;
     summary.write(&dir.join("summary.json"))?;
+    let p = solver.particles();
+    let final_particles = (0..p.len())
+        .map(|i| (p.x[i].x, p.x[i].y, p.u[i].x))
+        .collect();
     Ok(RunOutcome {
         summary,
         failure,
         records,
+        final_particles,
     })
 }
 

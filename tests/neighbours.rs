@@ -43,3 +43,22 @@ fn pairs_at_the_radius_plus_or_minus_1e9() {
     );
     assert_eq!(pairs_cell_list(&pos, radius), brute);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// In a periodic strip the gather finds exactly the minimum-image pairs, across the ends
+    /// too (a period of three to twelve radii).
+    #[test]
+    fn periodic_gather_equals_minimum_image_brute_force(
+        points in prop::collection::vec((0.0f64..1.0, -1.0f64..1.0), 1..300),
+        radius in 0.02f64..0.33,
+    ) {
+        let length = 1.0;
+        let pos: Vec<Vec2> = points.iter().map(|&(x, z)| vec2(x * length, z)).collect();
+        prop_assert_eq!(
+            talus::sph::neighbours::pairs_cell_list_periodic(&pos, radius, 0.0, length),
+            talus::sph::neighbours::pairs_brute_force_periodic(&pos, radius, length)
+        );
+    }
+}

@@ -435,3 +435,52 @@ fn particles_escaping_beyond_the_set_share_stop_the_run_with_a_diagnosis() {
     );
     assert_eq!(solver.counts().escaped, 1, "counted before stopping");
 }
+
+/// Side-wall friction of a channel W wide (DESIGN.md §3): a layer h deep sliding on a
+/// frictionless flat bed (a periodic strip) loses mean speed at 2 μ_w P̄/(ρ W) = μ_w g h/W,
+/// P̄ = ρ g h/2 the depth-averaged hydrostatic pressure, for as long as every particle moves.
+#[test]
+fn side_walls_decelerate_a_sliding_layer_at_mu_w_g_h_over_w() {
+    let mut scene = common::scene(
+        r#"
+[terrain]
+points = [[0.0, 0.0], [0.1, 0.0]]
+[periodic]
+slope = 0.0
+[material]
+density = 1000.0
+rheology = { kind = "newtonian" }
+[channel]
+width = 0.05
+wall_friction_angle = 20.0
+[numerics]
+dx = 0.002
+sound_speed = 20.0
+[[release]]
+s_start = 0.0
+s_end = 0.1
+thickness = 0.02
+[end]
+time = 0.3
+"#,
+    );
+    let u0 = 1.0;
+    for u in &mut scene.solver.particles_mut().u {
+        u.x = u0;
+    }
+    let mut records = Vec::new();
+    advance(&mut scene.solver, 0.3, 0.3, &mut records);
+    let p = scene.solver.particles();
+    let mean = p.u.iter().zip(&p.m).map(|(u, m)| u.x * m).sum::<f64>() / p.total_mass();
+    let (mu_w, g, h, w, t) = (20f64.to_radians().tan(), 9.81, 0.02, 0.05, 0.3);
+    let expected_loss = mu_w * g * h / w * t;
+    let loss = u0 - mean;
+    eprintln!("side walls: mean speed lost {loss:.4} m/s, μ_w g h t/W = {expected_loss:.4} m/s");
+    // The pressure is hydrostatic within 5 % (the hydrostatic test), hence the loss too.
+    assert!(
+        ((loss - expected_loss) / expected_loss).abs() < 0.05,
+        "mean speed lost {loss:.4} m/s, μ_w g h t/W = {expected_loss:.4} m/s"
+    );
+    // Friction never reverses a velocity.
+    assert!(p.u.iter().all(|u| u.x >= -1e-9));
+}

@@ -83,6 +83,34 @@ rest_speed = 0.01
         )
         .replace("points = [[0.0, 1.0], [2.0, 0.0]]", "csv = \"p.csv\"")
         .replace("mass_rate = 7.0", "total_mass_rate = 0.35\nwidth = 0.05"),
+        full.replace(
+            "rheology = { kind = \"mohr_coulomb\" }",
+            "rheology = { kind = \"mu_i\" }\n[channel]\nwidth = 0.05\nwall_friction_angle = 20.0",
+        ),
+        full.replace(
+            "rheology = { kind = \"mohr_coulomb\" }",
+            "rheology = { kind = \"herschel_bulkley\", yield_stress = 100.0, consistency = 10.0 }",
+        ),
+        r#"
+[terrain]
+points = [[0.0, 0.0], [0.1, 0.0]]
+[periodic]
+slope = 25.0
+[material]
+density = 1500.0
+rheology = { kind = "mu_i" }
+[numerics]
+dx = 0.002
+sound_speed = 15.0
+gradient_correction = true
+[[release]]
+s_start = 0.0
+s_end = 0.1
+thickness = 0.02
+[end]
+time = 1.0
+"#
+        .to_string(),
     ];
     let mut keys = Vec::new();
     for text in &variants {

@@ -44,6 +44,24 @@ pub struct Table {
 }
 
 impl Table {
+    /// Parses the text of a talus CSV (rows of a different length are skipped).
+    pub fn read_text(text: &str) -> Self {
+        let mut t = Table::default();
+        for line in text.lines() {
+            if let Some(note) = line.strip_prefix('#') {
+                t.notes.push(note.trim().to_string());
+            } else if t.names.is_empty() {
+                t.names = line.split(',').map(str::to_string).collect();
+            } else {
+                let row: Vec<String> = line.split(',').map(str::to_string).collect();
+                if row.len() == t.names.len() {
+                    t.rows.push(row);
+                }
+            }
+        }
+        t
+    }
+
     /// Reads a talus CSV; `None` when the file does not exist.
     pub fn read(path: &Path) -> Result<Option<Self>, ReportError> {
         if !path.exists() {

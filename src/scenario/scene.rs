@@ -105,8 +105,30 @@ impl Scene {
         };
         let t = &scenario.terrain;
         let mut dem_profile = None;
+        // A periodic strip's walls run a kernel support and more beyond both ends, so that a
+        // particle near an end sees the bed it would see in the middle.
+        let period = match (&scenario.periodic, &t.points) {
+            (Some(_), Some(p)) => Some((p[0][0], p[1][0] - p[0][0], p[0][1])),
+            _ => None,
+        };
         let mut path_samples: Vec<crate::terrain::extract::Sample> = Vec::new();
-        let profile = if let Some(points) = &t.points {
+        let profile = if let Some((x0, length, z)) = period {
+            let pad = 3.0 * scenario.numerics.h() * 2.0;
+            let dx = scenario.numerics.dx;
+            let columns = length / dx;
+            if (columns - columns.round()).abs() > 1e-6 * columns
+                || length < 3.0 * 2.0 * scenario.numerics.h()
+            {
+                return Err(invalid(format!(
+                    "periodic: the strip's length {length} m must be a whole number of particle spacings (numerics.dx = {dx} m) and at least three kernel supports"
+                )));
+            }
+            Profile::new(
+                &[(x0 - pad, z), (x0 + length + pad, z)],
+                "terrain.points (periodic strip)",
+            )
+            .map_err(terrain_err)?
+        } else if let Some(points) = &t.points {
             let pts: Vec<(Real, Real)> = points.iter().map(|p| (p[0], p[1])).collect();
             Profile::new(&pts, "terrain.points").map_err(terrain_err)?
         } else if let Some(csv) = &t.csv {
@@ -232,6 +254,10 @@ impl Scene {
             tension: numerics.tension,
         };
         let mut particles = Particles::default();
+        let (s0, s1) = match period {
+            Some((x0, length, _)) => (x0, x0 + length),
+            None => (s0, s1),
+        };
         for (k, r) in scenario.releases.iter().enumerate() {
             let key = format!("release[{}]", k + 1);
             if r.s_start < s0 || r.s_end > s1 {
@@ -367,6 +393,7 @@ impl Scene {
         };
         let particle_mass = rho0 * dx * dx;
         let wall_segments = walls.segments.len();
+        let numerics_gravity = numerics.gravity;
         let mut solver = Solver::new(
             numerics,
             scenario.guards.clone(),
@@ -376,6 +403,21 @@ impl Scene {
             domain,
             particles,
         );
+        if let Some(c) = scenario.channel.as_mut() {
+            let angle = *c
+                .wall_friction_angle
+                .get_or_insert(match &scenario.material.rheology {
+                    crate::sph::rheology::RheologyConfig::MohrCoulomb(m) => m.friction_angle,
+                    crate::sph::rheology::RheologyConfig::MuI(m) => m.static_angle,
+                    _ => 20.0,
+                });
+            solver.set_side_walls(c.width, deg(angle).tan());
+        }
+        if let (Some((x0, length, _)), Some(p)) = (period, &scenario.periodic) {
+            solver.set_periodic(x0, length);
+            let theta = deg(p.slope);
+            solver.set_gravity(Vec2::new(theta.sin(), -theta.cos()) * numerics_gravity);
+        }
         let inflow_derived = inflow.map(|f| {
             let d = InflowDerived {
                 mass_rate_kg_per_s_m: f.mass_rate(),

@@ -39,6 +39,14 @@ pub struct Scenario {
     /// Thresholds of the measurements (`[measure]`).
     #[serde(default)]
     pub measure: MeasureConfig,
+    /// A channel of finite width with side-wall friction (`[channel]`). Default: none (an
+    /// unbounded 2D slice).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub channel: Option<ChannelConfig>,
+    /// A periodic strip (`[periodic]`): the flat terrain's two ends are joined, for steady
+    /// uniform flows. Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub periodic: Option<PeriodicConfig>,
     /// Structures standing on the terrain (`[[structure]]`).
     #[serde(default, rename = "structure", skip_serializing_if = "Vec::is_empty")]
     pub structures: Vec<Structure>,
@@ -202,6 +210,29 @@ pub struct Station {
     /// Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub window: Option<[Real; 2]>,
+}
+
+/// A channel (`[channel]`): side walls W apart whose friction decelerates every particle by
+/// 2 μ_w P/(ρ W) against its velocity (Jop, Forterre & Pouliquen 2005), never reversing it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChannelConfig {
+    /// Width W between the side walls (m). Required.
+    pub width: Real,
+    /// Friction angle of the side walls, arctan μ_w (degrees), in [0, 90). Default: the
+    /// material's static friction (Mohr–Coulomb φ, μ(I) arctan μ_s), else 20.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_friction_angle: Option<Real>,
+}
+
+/// A periodic strip (`[periodic]`): the terrain is one flat segment whose two ends are
+/// joined, and the bed is inclined by tilting gravity, g (sin θ, −cos θ): an infinitely long
+/// uniform slope, for verification against steady uniform flows.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PeriodicConfig {
+    /// Slope θ of the strip (degrees), in [0, 90). Required.
+    pub slope: Real,
 }
 
 /// Thresholds of the measurements (`[measure]`).
@@ -423,6 +454,41 @@ impl Scenario {
         }
         if let Some(v) = self.measure.rest_speed {
             positive("measure.rest_speed", v)?;
+        }
+        if let Some(c) = &self.channel {
+            positive("channel.width", c.width)?;
+            if let Some(a) = c.wall_friction_angle
+                && !(0.0..90.0).contains(&a)
+            {
+                return Err(format!(
+                    "channel.wall_friction_angle must be in [0, 90) degrees, got {a}"
+                ));
+            }
+        }
+        if let Some(p) = &self.periodic {
+            if !(p.slope >= 0.0 && p.slope < 90.0) {
+                return Err(format!(
+                    "periodic.slope must be in [0, 90) degrees, got {}",
+                    p.slope
+                ));
+            }
+            let flat = self
+                .terrain
+                .points
+                .as_ref()
+                .is_some_and(|v| v.len() == 2 && v[0][1] == v[1][1]);
+            if !flat {
+                return Err("periodic: the terrain must be one flat segment, `points = [[s0, z], [s1, z]]`; the slope comes from `periodic.slope`".into());
+            }
+            if self.terrain.upstream_wall.is_some()
+                || self.terrain.downstream_wall.is_some()
+                || !self.structures.is_empty()
+                || self.inflow.is_some()
+            {
+                return Err(
+                    "periodic: a periodic strip has no end walls, structures or inflow".into(),
+                );
+            }
         }
         for (k, r) in self.releases.iter().enumerate() {
             let key = format!("release[{}]", k + 1);

@@ -40,9 +40,20 @@ pub struct CellList {
     cell_ranges: Vec<[(u32, u32); 3]>,
     /// Occupied cell of each sorted particle.
     particle_cell: Vec<u32>,
+    /// A periodic strip: (x₀, L), positions in [x₀, x₀ + L) and x wrapping around.
+    period: Option<(Real, Real)>,
+    /// For each occupied cell, the x shift to add to the particles of each of its three
+    /// neighbour ranges (±L across the period, else 0).
+    cell_shift: Vec<[Real; 3]>,
 }
 
 impl CellList {
+    /// Makes x periodic with period `length` from `x0` (positions must lie in
+    /// [x0, x0 + length), and `length` be at least three search radii).
+    pub fn set_periodic(&mut self, x0: Real, length: Real) {
+        self.period = Some((x0, length));
+    }
+
     /// Sorts `positions` into cells of side `radius`. Returns the permutation to apply to every
     /// particle array (`sorted[k] = unsorted[order[k]]`); after the caller has applied it,
     /// [`CellList::neighbour_ranges`] is valid for the sorted positions.
@@ -61,13 +72,25 @@ impl CellList {
             lo = Vec2::zeros();
             hi = Vec2::zeros();
         }
-        self.origin = lo;
         let inv = 1.0 / self.cell;
-        self.columns = (((hi.x - lo.x) * inv) as usize) + 1;
+        // Columns: cells of side `cell`, or across a period, `columns` equal cells no narrower.
+        let inv_x = match self.period {
+            Some((x0, length)) => {
+                lo.x = x0;
+                self.columns = ((length * inv) as usize).max(1);
+                self.columns as Real / length
+            }
+            None => {
+                self.columns = (((hi.x - lo.x) * inv) as usize) + 1;
+                inv
+            }
+        };
+        self.origin = lo;
+        let last_column = (self.columns - 1) as u32;
         // Keys: (column, row) of each particle, in input order.
         self.keys.clear();
         self.keys.extend(positions.iter().map(|p| {
-            let c = ((p.x - lo.x) * inv) as u32;
+            let c = (((p.x - lo.x) * inv_x) as u32).min(last_column);
             let r = ((p.y - lo.y) * inv) as u32;
             (c, r)
         }));
@@ -139,12 +162,29 @@ impl CellList {
         let cells = self.cell_row.len();
         self.cell_ranges.clear();
         self.cell_ranges.resize(cells, [(0, 0); 3]);
+        self.cell_shift.clear();
+        self.cell_shift.resize(cells, [0.0; 3]);
+        let columns = self.columns as i64;
         for c in 0..self.columns {
             for k in self.column_cells[c] as usize..self.column_cells[c + 1] as usize {
                 let row = self.cell_row[k];
                 let mut ranges = [(0u32, 0u32); 3];
                 for (slot, dc) in [-1i64, 0, 1].into_iter().enumerate() {
-                    let cc = c as i64 + dc;
+                    let mut cc = c as i64 + dc;
+                    if let Some((_, length)) = self.period {
+                        // Across the period: the neighbour column's particles are seen shifted
+                        // by ∓L. Fewer than three columns would meet one column twice.
+                        if columns < 3 && dc != 0 {
+                            continue;
+                        }
+                        if cc < 0 {
+                            cc += columns;
+                            self.cell_shift[k][slot] = -length;
+                        } else if cc >= columns {
+                            cc -= columns;
+                            self.cell_shift[k][slot] = length;
+                        }
+                    }
                     if cc < 0 || cc as usize >= self.columns {
                         continue;
                     }
@@ -181,8 +221,11 @@ impl CellList {
         mut f: impl FnMut(usize, Vec2, Real),
     ) {
         let xi = x[i];
-        for &(a, b) in self.neighbour_ranges(i) {
+        let cell = self.particle_cell[i] as usize;
+        for (slot, &(a, b)) in self.neighbour_ranges(i).iter().enumerate() {
             let a = a as usize;
+            // xᵢ − (xⱼ + shift): a periodic image across the strip's ends.
+            let xi = Vec2::new(xi.x - self.cell_shift[cell][slot], xi.y);
             for (k, xj) in x[a..b as usize].iter().enumerate() {
                 let r = xi - xj;
                 let r2 = r.norm_squared();
@@ -206,6 +249,7 @@ impl CellList {
             + (self.cell_row.capacity() + self.cell_start.capacity()) * 4
             + self.cell_ranges.capacity() * 24
             + self.particle_cell.capacity() * 4
+            + self.cell_shift.capacity() * 24
     }
 }
 
@@ -242,6 +286,52 @@ pub fn pairs_cell_list(positions: &[Vec2], radius: Real) -> Vec<(usize, usize)> 
                 }
             }
         }
+    }
+    out.sort_unstable();
+    out
+}
+
+/// Every unordered pair (i < j) closer than `radius` in a strip periodic in x from `x0` with
+/// period `length`, by brute force over the minimum image: the periodic test oracle.
+pub fn pairs_brute_force_periodic(
+    positions: &[Vec2],
+    radius: Real,
+    length: Real,
+) -> Vec<(usize, usize)> {
+    let r2 = radius * radius;
+    let mut out = Vec::new();
+    for i in 0..positions.len() {
+        for j in i + 1..positions.len() {
+            let mut d = positions[i] - positions[j];
+            d.x -= length * (d.x / length).round();
+            if d.norm_squared() < r2 {
+                out.push((i, j));
+            }
+        }
+    }
+    out
+}
+
+/// Every unordered pair closer than `radius` in the periodic strip, found with the cell
+/// list's gather ([`CellList::for_each_neighbour`]).
+pub fn pairs_cell_list_periodic(
+    positions: &[Vec2],
+    radius: Real,
+    x0: Real,
+    length: Real,
+) -> Vec<(usize, usize)> {
+    let mut cells = CellList::default();
+    cells.set_periodic(x0, length);
+    let order = cells.build(positions, radius).to_vec();
+    let sorted: Vec<Vec2> = order.iter().map(|&k| positions[k as usize]).collect();
+    let mut out = Vec::new();
+    for i in 0..sorted.len() {
+        cells.for_each_neighbour(i, &sorted, radius * radius, |j, _, _| {
+            let (p, q) = (order[i] as usize, order[j] as usize);
+            if p < q {
+                out.push((p, q));
+            }
+        });
     }
     out.sort_unstable();
     out

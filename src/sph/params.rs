@@ -46,6 +46,13 @@ pub struct Numerics {
     /// tension, density is held at ρ₀ or above (below ρ₀ it carries no pressure either way).
     #[serde(default)]
     pub tension: bool,
+    /// Whether the velocity gradient is corrected to first order (Bonet & Lok 1999):
+    /// ∇u = G M⁻¹ with G = Σ Vᵦ (uᵦ − uₐ) ⊗ ∇ₐW and M = Σ Vᵦ (xᵦ − xₐ) ⊗ ∇ₐW, so that a
+    /// linear velocity field is differentiated exactly also where the kernel is cut by a wall
+    /// or a free surface (where det M < 1/4 the uncorrected G is kept). Default false (the
+    /// founding paper's plain SPH gradient).
+    #[serde(default)]
+    pub gradient_correction: bool,
     /// Every this many steps, density is re-initialised by a Shepard-normalised kernel sum
     /// (Colagrossi & Landrini 2003), removing the drift of the continuity equation at free
     /// surfaces and in stretching flows; 0 never does. Default 20.
@@ -170,6 +177,7 @@ impl Numerics {
             wall_force: WallForce::default(),
             wall_repulsion: None,
             tension: false,
+            gradient_correction: false,
             density_filter_interval: default_filter(),
             guard_distance: default_guard(),
         }

@@ -198,6 +198,10 @@ pub struct Solver {
     last_max_acc: Real,
     scratch_real: Vec<Real>,
     inflow: Option<Inflow>,
+    /// A periodic strip (x₀, L): x wraps into [x₀, x₀ + L).
+    period: Option<(Real, Real)>,
+    /// Side walls of a channel: (width W (m), friction coefficient μ_w).
+    side_walls: Option<(Real, Real)>,
 }
 
 impl Solver {
@@ -256,7 +260,35 @@ impl Solver {
             last_max_acc,
             scratch_real: Vec::new(),
             inflow: None,
+            period: None,
+            side_walls: None,
         }
+    }
+
+    /// Side-wall friction of a channel `width` (m) wide, with wall friction coefficient
+    /// `mu_w` (Jop, Forterre & Pouliquen 2005; DESIGN.md §3): each particle is decelerated
+    /// by 2 μ_w P/(ρ W) against its velocity, never reversing it.
+    pub fn set_side_walls(&mut self, width: Real, mu_w: Real) {
+        self.side_walls = Some((width, mu_w));
+    }
+
+    /// Makes the scene a periodic strip in x from `x0`, `length` long: a particle leaving one
+    /// end enters at the other, and neighbours see across the ends. The walls must extend a
+    /// kernel support beyond both ends. Call before the first step.
+    pub fn set_periodic(&mut self, x0: Real, length: Real) {
+        self.period = Some((x0, length));
+        self.cells.set_periodic(x0, length);
+    }
+
+    /// The period (x₀, L) of a periodic strip.
+    pub fn period(&self) -> Option<(Real, Real)> {
+        self.period
+    }
+
+    /// Sets the gravity vector (m/s²); a periodic strip on a slope θ has a flat bed and
+    /// gravity g (sin θ, −cos θ).
+    pub fn set_gravity(&mut self, g: Vec2) {
+        self.gravity = g;
     }
 
     /// Adds an inflow and fills its buffer; returns the particles placed. Call before the
@@ -277,6 +309,10 @@ impl Solver {
     /// The particles (sorted by cell; use `id` to follow one).
     pub fn particles(&self) -> &Particles {
         &self.particles
+    }
+    /// The particles, to set an initial state (a velocity field) before the first step.
+    pub fn particles_mut(&mut self) -> &mut Particles {
+        &mut self.particles
     }
     /// Pressure of each particle at the last evaluation (Pa).
     pub fn pressure(&self) -> &[Real] {
@@ -469,6 +505,7 @@ impl Solver {
             (&self.kernel, &self.cells, &self.particles, &self.pressure);
         let (walls, wall_model, gravity) = (&self.walls, &self.wall_model, self.gravity);
         let rheology = self.rheology.as_ref();
+        let correct = self.numerics.gradient_correction;
         let r2max = kernel.support() * kernel.support();
         self.stress
             .par_iter_mut()
@@ -481,6 +518,7 @@ impl Solver {
                 let mut count = 0u32;
                 // (∇u)ₐ = Σᵦ (mᵦ/ρᵦ)(uᵦ − uₐ) ⊗ ∇ₐWₐᵦ
                 let (mut gxx, mut gxz, mut gzx, mut gzz) = (0.0, 0.0, 0.0, 0.0);
+                let (mut mxx, mut mxz, mut mzx, mut mzz) = (0.0, 0.0, 0.0, 0.0);
                 cells.for_each_neighbour(i, &particles.x, r2max, |j, r, r2| {
                     count += 1;
                     let gw = r * kernel.grad_factor(r2.sqrt());
@@ -489,11 +527,19 @@ impl Solver {
                     // Eq. 5: dρₐ/dt = Σᵦ mᵦ (uₐ − uᵦ)·∇ₐWₐᵦ
                     drho -= mj * uji.dot(&gw);
                     if VISCOUS {
-                        let du = uji * (mj / particles.rho[j]);
+                        let vj = mj / particles.rho[j];
+                        let du = uji * vj;
                         gxx += du.x * gw.x;
                         gxz += du.x * gw.y;
                         gzx += du.y * gw.x;
                         gzz += du.y * gw.y;
+                        if correct {
+                            // xᵦ − xₐ = −r
+                            mxx -= vj * r.x * gw.x;
+                            mxz -= vj * r.x * gw.y;
+                            mzx -= vj * r.y * gw.x;
+                            mzz -= vj * r.y * gw.y;
+                        }
                     }
                 });
                 let wall = wall_model.contact(walls, kernel, xi, gravity);
@@ -504,6 +550,19 @@ impl Solver {
                     neighbours: count,
                     ..Rates::default()
                 };
+                if VISCOUS && correct {
+                    // Bonet & Lok (1999): ∇u = G M⁻¹.
+                    let det = mxx * mzz - mxz * mzx;
+                    if det > 0.25 {
+                        let (ixx, ixz, izx, izz) = (mzz / det, -mxz / det, -mzx / det, mxx / det);
+                        (gxx, gxz, gzx, gzz) = (
+                            gxx * ixx + gxz * izx,
+                            gxx * ixz + gxz * izz,
+                            gzx * ixx + gzz * izx,
+                            gzx * ixz + gzz * izz,
+                        );
+                    }
+                }
                 if VISCOUS {
                     // ε̇ = ½(∇u + ∇uᵀ); |ε̇₁ − ε̇₂| = √((ε̇xx − ε̇zz)² + 4 ε̇xz²)
                     let exz = 0.5 * (gxz + gzx);
@@ -665,6 +724,9 @@ impl Solver {
         let dx = self.numerics.dx;
         let (rho0, band) = (self.eos.rho0, self.guards.max_density_deviation);
         let domain = self.domain;
+        let period = self.period;
+        let side_walls = self.side_walls;
+        let pressure = &self.pressure;
         let inlet = self.inflow.as_ref().filter(|f| f.active(self.time));
         let Particles { x, u, rho, .. } = &mut self.particles;
         x.par_iter_mut()
@@ -679,6 +741,16 @@ impl Solver {
                 // prescribed.
                 let buffered = inlet.is_some_and(|f| f.in_buffer(*x));
                 let mut v = *u + r.acc * dt;
+                if let Some((width, mu_w)) = side_walls
+                    && !buffered
+                {
+                    // Side walls: a deceleration 2 μ_w P/(ρ W) against u, never reversing it.
+                    let decel = 2.0 * mu_w * pressure[i].max(0.0) / (*rho * width);
+                    let speed = v.norm();
+                    if speed > 0.0 {
+                        v *= (1.0 - decel * dt / speed).max(0.0);
+                    }
+                }
                 if buffered {
                     v = inlet.map_or(v, |f| f.velocity());
                 } else if r.wall.touches() {
@@ -711,6 +783,9 @@ impl Solver {
                     p = p_new;
                     v = v_new;
                     *flag |= GUARDED;
+                }
+                if let Some((x0, length)) = period {
+                    p.x = x0 + (p.x - x0).rem_euclid(length);
                 }
                 *x = p;
                 *u = v;

@@ -6,10 +6,14 @@
 //! Herschel–Bulkley) is a new file implementing the trait, plus a variant of
 //! [`RheologyConfig`].
 
+mod herschel_bulkley;
 mod mohr_coulomb;
+mod mu_i;
 mod newtonian;
 
+pub use herschel_bulkley::HerschelBulkley;
 pub use mohr_coulomb::MohrCoulomb;
+pub use mu_i::MuI;
 pub use newtonian::Newtonian;
 
 use serde::{Deserialize, Serialize};
@@ -51,6 +55,10 @@ pub enum RheologyConfig {
     /// Mohr–Coulomb apparent viscosity with the dead-zone and plug caps (Lachamp et al. 2002,
     /// Eqs. 9 and 12).
     MohrCoulomb(MohrCoulomb),
+    /// μ(I) rheology of dense granular flows (Jop, Forterre & Pouliquen 2006).
+    MuI(MuI),
+    /// Herschel–Bulkley viscoplastic fluid (Bingham for n = 1), for muddy debris flows.
+    HerschelBulkley(HerschelBulkley),
     /// A Newtonian fluid of constant viscosity; `viscosity = 0` is the inviscid limit (only the
     /// artificial viscosity acts), used for verification.
     Newtonian(Newtonian),
@@ -61,6 +69,8 @@ impl RheologyConfig {
     pub fn build(&self) -> Box<dyn Rheology> {
         match self {
             Self::MohrCoulomb(m) => Box::new(m.clone()),
+            Self::MuI(m) => Box::new(m.clone()),
+            Self::HerschelBulkley(m) => Box::new(m.clone()),
             Self::Newtonian(n) => Box::new(n.clone()),
         }
     }
@@ -70,7 +80,7 @@ impl RheologyConfig {
     pub fn critical_speed(&self) -> Option<Real> {
         match self {
             Self::MohrCoulomb(m) => Some(m.critical_speed),
-            Self::Newtonian(_) => None,
+            Self::MuI(_) | Self::HerschelBulkley(_) | Self::Newtonian(_) => None,
         }
     }
 
@@ -78,6 +88,8 @@ impl RheologyConfig {
     pub fn validate(&self) -> Result<(), String> {
         match self {
             Self::MohrCoulomb(m) => m.validate(),
+            Self::MuI(m) => m.validate(),
+            Self::HerschelBulkley(m) => m.validate(),
             Self::Newtonian(n) => n.validate(),
         }
     }
