@@ -37,6 +37,31 @@ enum Command {
         #[arg(long)]
         no_report: bool,
     },
+    /// Run a scenario at successive particle spacings: each run's cost, its headline results
+    /// and their estimated error, and the chart of error against wall time.
+    Converge {
+        /// The scenario file (TOML); its `numerics.dx` is the finest spacing unless `--dx`.
+        scenario: PathBuf,
+        /// Spacings to run (m), comma-separated.
+        #[arg(long, value_delimiter = ',')]
+        dx: Option<Vec<f64>>,
+        /// Number of spacings: the scenario's dx and dx × 2, × 4, … (ignored with --dx).
+        #[arg(long, default_value_t = 3)]
+        levels: u32,
+        /// Relative error (%) a result must be within; names the coarsest spacing that is.
+        #[arg(long)]
+        tolerance: Option<f64>,
+        /// Also run each level with this TOML override (`key=value`), repeatable, e.g.
+        /// `--compare numerics.gradient_correction=true`.
+        #[arg(long)]
+        compare: Vec<String>,
+        /// Output directory. Default: runs/<scenario name>-converge.
+        #[arg(short, long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+    },
     /// Run the verification and validation cases against their references and write a
     /// validation report; exit 1 when a result leaves its band.
     Validate {
@@ -95,6 +120,89 @@ fn main() -> ExitCode {
                 ExitCode::from(if input { 2 } else { 3 })
             }
         },
+        Command::Converge {
+            scenario,
+            dx,
+            levels,
+            tolerance,
+            compare,
+            out,
+            threads,
+        } => {
+            let spacings = match dx {
+                Some(v) => v,
+                None => match talus::scenario::Scenario::load(&scenario) {
+                    Ok(s) => (0..levels.max(1))
+                        .map(|k| s.numerics.dx * 2f64.powi(k as i32))
+                        .collect(),
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(2);
+                    }
+                },
+            };
+            if let Some(bad) = spacings.iter().find(|d| !(d.is_finite() && **d > 0.0)) {
+                eprintln!("error: --dx: expected positive spacings in m, got {bad}");
+                return ExitCode::from(2);
+            }
+            let dir = out.unwrap_or_else(|| {
+                let stem = scenario
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| "run".into());
+                PathBuf::from("runs").join(format!("{stem}-converge"))
+            });
+            let mut progress = |option: &str, dx: f64| eprintln!("  run: Δx = {dx} m ({option}) …");
+            match talus::converge::converge(
+                &scenario,
+                &spacings,
+                &compare,
+                tolerance.map(|t| t / 100.0),
+                &dir,
+                threads,
+                &mut progress,
+            ) {
+                Ok(c) => {
+                    for l in &c.levels {
+                        eprintln!(
+                            "  {} Δx = {} m: {} particles, {:.1} s, {:.2e} particle-steps, {} bytes; {}",
+                            l.option,
+                            l.dx,
+                            l.particles,
+                            l.wall_time_s,
+                            l.particle_steps as f64,
+                            l.peak_bytes,
+                            l.results
+                                .iter()
+                                .zip(&l.errors)
+                                .filter(|(r, _)| r.1.is_finite())
+                                .map(|(r, e)| format!(
+                                    "{} = {:.4} (error {:.2} %)",
+                                    r.0,
+                                    r.1,
+                                    100.0 * e
+                                ))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        );
+                    }
+                    for m in &c.chosen {
+                        eprintln!("  {m}");
+                    }
+                    eprintln!("results: {}", dir.join("convergence.md").display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    let input = matches!(
+                        e,
+                        talus::converge::ConvergeError::Scenario { .. }
+                            | talus::converge::ConvergeError::Option { .. }
+                    );
+                    ExitCode::from(if input { 2 } else { 1 })
+                }
+            }
+        }
         Command::Validate {
             quick,
             out,

@@ -130,6 +130,8 @@ fn run_in_pool(
         s.write(&solver)?;
     }
     let mut rows: u64 = 0;
+    let (mut peak_bytes, mut peak_bytes_particles) =
+        (solver.heap_bytes(), solver.particles().len());
     let mut snapshot_pending = false;
     let mut failure = None;
     let stop_reason;
@@ -162,6 +164,10 @@ fn run_in_pool(
         }
         progress(solver.time(), t_end);
         rows += 1;
+        if solver.heap_bytes() > peak_bytes {
+            peak_bytes = solver.heap_bytes();
+            peak_bytes_particles = solver.particles().len();
+        }
         let r = observers.observe(&solver)?;
         snapshot_pending = true;
         if let Some(s) = snapshots.as_mut()
@@ -261,6 +267,8 @@ fn run_in_pool(
             threads,
             particle_steps,
             particle_steps_per_s: particle_steps as Real / wall_time.max(1e-9),
+            peak_solver_bytes: peak_bytes,
+            bytes_per_particle: peak_bytes as Real / peak_bytes_particles.max(1) as Real,
         },
     };
     crate::output::envelopes::write(&dir.join("envelopes.csv"), &envelopes)?;

@@ -524,3 +524,60 @@ fn a_run_draws_its_plots_and_report_and_talus_report_rebuilds_them() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("summary.json"));
 }
+
+#[test]
+fn converge_runs_each_spacing_and_option_and_charts_error_against_cost() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "tiny.toml", TINY);
+    let out = talus(
+        &[
+            "converge",
+            "tiny.toml",
+            "--dx",
+            "0.02,0.01",
+            "--compare",
+            "numerics.gradient_correction=true",
+            "--tolerance",
+            "50",
+            "-o",
+            "conv",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let conv = dir.path().join("conv");
+    let csv = std::fs::read_to_string(conv.join("convergence.csv")).unwrap();
+    assert!(csv.contains("# option: the TOML override") && csv.contains("error_<result>"));
+    let rows = common::data_rows_mixed(&csv);
+    assert_eq!(rows.len(), 4, "two spacings × (as given + one option)");
+    // Coarse to fine within each option; the finer run has more particles.
+    let particles = |k: usize| rows[k][2].parse::<u64>().unwrap();
+    assert!(particles(1) > particles(0) && particles(3) > particles(2));
+    let md = std::fs::read_to_string(conv.join("convergence.md")).unwrap();
+    assert!(md.contains("Richardson extrapolation, order 1 assumed (two runs)"));
+    assert!(md.contains("Coarsest spacing within the tolerance"));
+    assert_eq!(
+        png_size(&std::fs::read(conv.join("convergence.png")).unwrap()),
+        (960, 540)
+    );
+    // A malformed option is named.
+    let out = talus(
+        &[
+            "converge",
+            "tiny.toml",
+            "--dx",
+            "0.02",
+            "--compare",
+            "oops",
+            "-o",
+            "c2",
+        ],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("option `oops`"));
+}

@@ -71,6 +71,10 @@ times = [0.5]
 window = [0.5, 1.0]
 [measure]
 rest_speed = 0.05
+[reference]
+runout_s = 1.9
+peak_pressure = 250.0
+dead_zone_length = 0.1
 [end]
 time = 1.0
 rest_speed = 0.01

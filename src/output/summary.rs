@@ -181,6 +181,11 @@ pub struct RunInfo {
     pub particle_steps: u64,
     /// particle_steps / wall_time_s.
     pub particle_steps_per_s: Real,
+    /// Largest heap held by the solver's particle data and neighbour structure, sampled at
+    /// every output time (bytes).
+    pub peak_solver_bytes: usize,
+    /// peak_solver_bytes per particle at that time (bytes).
+    pub bytes_per_particle: Real,
 }
 
 impl Summary {

@@ -43,6 +43,10 @@ pub struct Scenario {
     /// unbounded 2D slice).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub channel: Option<ChannelConfig>,
+    /// Reference values of the headline results (`[reference]`), for `talus converge`'s
+    /// error estimate. Default: none (Richardson extrapolation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceConfig>,
     /// A periodic strip (`[periodic]`): the flat terrain's two ends are joined, for steady
     /// uniform flows. Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -210,6 +214,21 @@ pub struct Station {
     /// Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub window: Option<[Real; 2]>,
+}
+
+/// Reference values (exact or experimental) of the headline results (`[reference]`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceConfig {
+    /// Runout chainage (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub runout_s: Option<Real>,
+    /// Peak face pressure on the first structure (Pa).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_pressure: Option<Real>,
+    /// Largest dead-zone length at the first structure (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dead_zone_length: Option<Real>,
 }
 
 /// A channel (`[channel]`): side walls W apart whose friction decelerates every particle by
