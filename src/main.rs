@@ -37,6 +37,22 @@ enum Command {
         #[arg(long)]
         no_report: bool,
     },
+    /// Measure solver throughput (particle-steps per second, wall seconds per simulated second,
+    /// bytes per particle) on a water dam break and a granular flume block.
+    Bench {
+        /// Particle counts, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "10000,100000,1000000")]
+        sizes: Vec<usize>,
+        /// Thread counts, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "1,2")]
+        threads: Vec<usize>,
+        /// Steps per timed batch.
+        #[arg(long, default_value_t = 20)]
+        steps: usize,
+        /// Timed batches (the figures are their medians).
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+    },
     /// Run a scenario at successive particle spacings: each run's cost, its headline results
     /// and their estimated error, and the chart of error against wall time.
     Converge {
@@ -120,6 +136,44 @@ fn main() -> ExitCode {
                 ExitCode::from(if input { 2 } else { 3 })
             }
         },
+        Command::Bench {
+            sizes,
+            threads,
+            steps,
+            repeats,
+        } => {
+            println!(
+                "case,particles,threads,particle_steps_per_s,wall_s_per_simulated_s,bytes_per_particle,dt_s"
+            );
+            for case in ["dam break", "granular flume"] {
+                for &n in &sizes {
+                    let toml = if case == "dam break" {
+                        talus::bench::dam_break_scenario(n)
+                    } else {
+                        talus::bench::granular_scenario(n)
+                    };
+                    for &t in &threads {
+                        match talus::bench::measure(case, &toml, t, steps, repeats) {
+                            Ok(r) => println!(
+                                "{},{},{},{:.4e},{:.4e},{:.1},{:.3e}",
+                                r.case,
+                                r.particles,
+                                r.threads,
+                                r.particle_steps_per_s,
+                                r.wall_per_simulated_s,
+                                r.bytes_per_particle,
+                                r.dt
+                            ),
+                            Err(e) => {
+                                eprintln!("error: {e}");
+                                return ExitCode::from(1);
+                            }
+                        }
+                    }
+                }
+            }
+            ExitCode::SUCCESS
+        }
         Command::Converge {
             scenario,
             dx,
