@@ -223,6 +223,10 @@ impl Validator {
         for &n in resolutions {
             let dx = h / n as Real;
             // A strip 20 spacings long, whole spacings so the lattice joins across the ends.
+            // No artificial viscosity: the μ(I) stress dissipates, and Monaghan's term adds a
+            // shear stress of about α c h ρ γ̇/8, of the order of μ(I) P near the free surface
+            // where P → 0 (measured at h/10 from rest, steady at 12 s: RMS 7.7 % with the
+            // paper's α = 0.01, 5.0 % with α = 0).
             let length = 20.0 * dx;
             let toml = format!(
                 r#"title = "Bagnold profile, mu(I) on 25 degrees, h/{n}"
@@ -239,6 +243,7 @@ friction = {{ kind = "no_slip" }}
 dx = {dx}
 sound_speed = 15.0
 gradient_correction = true
+artificial_viscosity = {{ alpha = 0.0 }}
 [[release]]
 s_start = 0.0
 s_end = {length}
@@ -294,7 +299,7 @@ snapshot_every = 0
                 difference: format!("{:.2} % of u_s", 100.0 * rms),
                 band: format!("≤ {:.0} %", 100.0 * band),
                 pass: Some(rms <= band),
-                options: "μ(I) (Jop et al. 2006 glass beads), no-slip bed, gradient correction, periodic strip 20 Δx, 4 s from Bagnold's profile".into(),
+                options: "μ(I) (Jop et al. 2006 glass beads), no-slip bed, gradient correction, no artificial viscosity, periodic strip 20 Δx, 4 s from Bagnold's profile".into(),
             });
         }
         if errors.len() > 1 {

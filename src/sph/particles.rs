@@ -12,8 +12,6 @@ pub struct Particles {
     pub x: Vec<Vec2>,
     /// Velocity (m/s).
     pub u: Vec<Vec2>,
-    /// Acceleration of the last step (m/s²); zero at the start.
-    pub a: Vec<Vec2>,
     /// Density ρ (kg/m³).
     pub rho: Vec<Real>,
     /// Mass per metre of width m (kg/m).
@@ -40,7 +38,6 @@ impl Particles {
         self.next_id += 1;
         self.x.push(x);
         self.u.push(u);
-        self.a.push(Vec2::zeros());
         self.rho.push(rho);
         self.m.push(m);
         self.id.push(id);
@@ -50,7 +47,6 @@ impl Particles {
     pub fn permute(&mut self, order: &[u32], scratch: &mut PermuteScratch) {
         permute(&mut self.x, order, &mut scratch.v2);
         permute(&mut self.u, order, &mut scratch.v2);
-        permute(&mut self.a, order, &mut scratch.v2);
         permute(&mut self.rho, order, &mut scratch.real);
         permute(&mut self.m, order, &mut scratch.real);
         permute(&mut self.id, order, &mut scratch.index);
@@ -60,7 +56,6 @@ impl Particles {
     pub fn retain(&mut self, keep: &[bool]) {
         retain(&mut self.x, keep);
         retain(&mut self.u, keep);
-        retain(&mut self.a, keep);
         retain(&mut self.rho, keep);
         retain(&mut self.m, keep);
         retain(&mut self.id, keep);
@@ -87,6 +82,13 @@ pub struct PermuteScratch {
     v2: Vec<Vec2>,
     real: Vec<Real>,
     index: Vec<u32>,
+}
+
+impl PermuteScratch {
+    /// Heap bytes held.
+    pub fn heap_bytes(&self) -> usize {
+        self.v2.capacity() * 16 + self.real.capacity() * 8 + self.index.capacity() * 4
+    }
 }
 
 fn permute<T: Copy>(v: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {

@@ -387,6 +387,8 @@ impl Solver {
             + self.rates.capacity() * std::mem::size_of::<Rates>()
             + self.flags.capacity()
             + self.cells.heap_bytes()
+            + self.scratch.heap_bytes()
+            + self.scratch_real.capacity() * 8
     }
 
     /// The time-step limits for the current state, before any step has been taken: the
@@ -441,13 +443,6 @@ impl Solver {
         self.update_pressure();
         self.update_stress_over_rho2();
         self.pass_momentum();
-        let rates = &self.rates;
-        self.particles
-            .a
-            .par_iter_mut()
-            .with_min_len(MIN_CHUNK)
-            .enumerate()
-            .for_each(|(i, a)| *a = rates[i].acc);
         self.last_max_acc = self
             .rates
             .par_iter()
