@@ -581,3 +581,39 @@ fn converge_runs_each_spacing_and_option_and_charts_error_against_cost() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("option `oops`"));
 }
+
+#[test]
+fn bench_prints_one_row_per_case_size_and_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = talus(
+        &[
+            "bench",
+            "--sizes",
+            "1500,3000",
+            "--threads",
+            "1,2",
+            "--steps",
+            "2",
+            "--repeats",
+            "1",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 2 * 2 * 2, "{text}");
+    for r in &rows {
+        let rate: f64 = r[3].parse().unwrap();
+        let bytes: f64 = r[5].parse().unwrap();
+        assert!(rate > 0.0 && bytes > 50.0, "{r:?}");
+    }
+}
