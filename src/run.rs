@@ -180,6 +180,32 @@ fn run_in_pool(
             stop_reason = format!("stopped by a guard: {e}");
             break;
         }
+        if let Some(w) = scenario.end.steady_window
+            && r.time >= scenario.end.min_time
+            && r.time >= w
+            && let Some(before) = observers
+                .records
+                .iter()
+                .rev()
+                .find(|p| p.time <= r.time - w + 1e-9)
+        {
+            let tol = scenario.end.steady_tolerance;
+            let change = |a: Real, b: Real| (a - b).abs() / a.abs().max(b.abs()).max(1e-300);
+            let (dke, dm) = (
+                change(r.kinetic_energy, before.kinetic_energy),
+                change(r.mass, before.mass),
+            );
+            if dke < tol && dm < tol && r.kinetic_energy > 0.0 {
+                stop_reason = format!(
+                    "steady state: over the last {w} s (end.steady_window) the kinetic energy changed by {:.3} % and the mass in the domain by {:.3} %, both below end.steady_tolerance = {} %, at t = {} s",
+                    100.0 * dke,
+                    100.0 * dm,
+                    100.0 * tol,
+                    r.time
+                );
+                break;
+            }
+        }
         if let Some(v) = scenario.end.rest_speed
             && r.time >= scenario.end.min_time
             && r.max_speed < v

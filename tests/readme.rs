@@ -78,6 +78,7 @@ dead_zone_length = 0.1
 [end]
 time = 1.0
 rest_speed = 0.01
+steady_window = 0.2
 "#;
     let variants = [
         full.to_string(),

@@ -124,3 +124,29 @@ fn the_inflow_enters_at_its_mass_rate_and_is_counted_in_the_mass_balance() {
     assert_eq!(inflow.rows, 6);
     assert!((inflow.speed_m_s - 3.0).abs() < 1e-12);
 }
+
+#[test]
+fn a_run_ends_once_the_flow_is_steady() {
+    // The stream without its wall: it runs out of the open end, after which the domain holds a
+    // steady stream; the run ends then, long before end.time.
+    let scenario = STREAM_ON_TALL_WALL
+        .replace(
+            "[[structure]]\nname = \"tall wall\"\ns = 0.4\nheight = 1.0\nprobe_distance = 0.2\n",
+            "",
+        )
+        .replace("time = 0.5", "time = 5.0\nsteady_window = 0.1");
+    let (outcome, _dir) = common::run(&scenario, 2);
+    let s = &outcome.summary;
+    assert!(
+        s.stop_reason.starts_with("steady state"),
+        "{}",
+        s.stop_reason
+    );
+    // The front needs 0.6 m / 3 m/s = 0.2 s to leave, then one window of steadiness.
+    assert!(
+        s.end_time_s > 0.25 && s.end_time_s < 1.0,
+        "ended at {} s",
+        s.end_time_s
+    );
+    assert!(s.particles.outflow_downstream > 0);
+}

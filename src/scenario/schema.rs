@@ -312,9 +312,22 @@ pub struct EndCondition {
     /// particle moves slower than this (m/s): the flow is at rest. Default: unset.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rest_speed: Option<Real>,
-    /// Earliest time at which the rest condition is checked (s). Default 0.
+    /// Earliest time at which the rest and steady conditions are checked (s). Default 0.
     #[serde(default)]
     pub min_time: Real,
+    /// If set, the run also ends at the first output time after `min_time` when the flow has
+    /// been steady over this window (s): the kinetic energy and the mass in the domain each
+    /// changed by less than `steady_tolerance` (relative) since the output time this long
+    /// before. Default: unset.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steady_window: Option<Real>,
+    /// Relative change allowed over `steady_window`. Default 0.01.
+    #[serde(default = "default_steady_tolerance")]
+    pub steady_tolerance: Real,
+}
+
+fn default_steady_tolerance() -> Real {
+    0.01
 }
 
 /// Outputs (`[output]`).
@@ -572,6 +585,10 @@ impl Scenario {
         if let Some(v) = self.end.rest_speed {
             positive("end.rest_speed", v)?;
         }
+        if let Some(w) = self.end.steady_window {
+            positive("end.steady_window", w)?;
+        }
+        positive("end.steady_tolerance", self.end.steady_tolerance)?;
         if self.end.min_time.is_nan() || self.end.min_time < 0.0 {
             return Err(format!(
                 "end.min_time must be ≥ 0 s, got {}",
