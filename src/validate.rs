@@ -255,11 +255,21 @@ interval = 0.1
 snapshot_every = 0
 "#
             );
-            // The flow starts from Bagnold's profile and runs 4 s, about the time a flow started
-            // from rest takes to reach 90 % of its steady surface speed (measured at h/10:
-            // 92 % at 4 s, steady from about 8 s): the discrete steady state is reached from
-            // the exact one, which differs from it by the discretisation error.
+            // At h/10 the flow starts from rest and runs 12 s: steady from about 8 s (measured).
+            // The finer strips start from Bagnold's profile and run 4 s, to keep the full set
+            // within an hour; at h/10 that start gave 10.4 % after 4 s (a transient from the
+            // pinned first layer, not yet relaxed) against 5.0 % steady from rest, so the
+            // finer rows may still carry some of that transient.
+            let from_rest = n <= 10;
+            let toml = if from_rest {
+                toml.replace("time = 4.0", "time = 12.0")
+            } else {
+                toml
+            };
             let ran = self.run_from(&format!("bagnold_h{n}"), &toml, |solver| {
+                if from_rest {
+                    return;
+                }
                 let p = solver.particles_mut();
                 for i in 0..p.len() {
                     p.u[i] = crate::math::Vec2::new(exact(p.x[i].y.clamp(0.0, h)), 0.0);
@@ -299,7 +309,10 @@ snapshot_every = 0
                 difference: format!("{:.2} % of u_s", 100.0 * rms),
                 band: format!("≤ {:.0} %", 100.0 * band),
                 pass: Some(rms <= band),
-                options: "μ(I) (Jop et al. 2006 glass beads), no-slip bed, gradient correction, no artificial viscosity, periodic strip 20 Δx, 4 s from Bagnold's profile".into(),
+                options: format!(
+                    "μ(I) (Jop et al. 2006 glass beads), no-slip bed, gradient correction, no artificial viscosity, periodic strip 20 Δx, {}",
+                    if from_rest { "12 s from rest" } else { "4 s from Bagnold's profile" }
+                ),
             });
         }
         if errors.len() > 1 {
