@@ -370,16 +370,23 @@ impl Scenario {
         let mut scenario = Self::parse(&text, path)?;
         let base = path.parent().unwrap_or(Path::new("."));
         let t = &mut scenario.terrain;
-        for file in [&mut t.csv, &mut t.dem, &mut t.path].into_iter().flatten() {
+        // Files are resolved against the scenario's folder and, when they exist, made absolute,
+        // so that the resolved scenario written into a run directory runs (and `talus report`
+        // redraws its terrain) from anywhere.
+        let resolve = |file: &mut PathBuf| {
             if file.is_relative() {
                 *file = base.join(&*file);
             }
+            if let Ok(abs) = std::fs::canonicalize(&*file) {
+                *file = abs;
+            }
+        };
+        for file in [&mut t.csv, &mut t.dem, &mut t.path].into_iter().flatten() {
+            resolve(file);
         }
         for r in &mut scenario.releases {
-            if let Some(file) = &mut r.polygon
-                && file.is_relative()
-            {
-                *file = base.join(&*file);
+            if let Some(file) = &mut r.polygon {
+                resolve(file);
             }
         }
         Ok(scenario)
