@@ -219,20 +219,7 @@ fn run_one(
     let text = toml::to_string(value).map_err(|e| err(e.to_string()))?;
     let mut scenario = Scenario::parse(&text, source).map_err(|e| err(e.to_string()))?;
     // Files named in the scenario are relative to it, as `talus run` reads them.
-    let base = source.parent().unwrap_or(Path::new("."));
-    let t = &mut scenario.terrain;
-    for file in [&mut t.csv, &mut t.dem, &mut t.path].into_iter().flatten() {
-        if file.is_relative() {
-            *file = base.join(&*file);
-        }
-    }
-    for r in &mut scenario.releases {
-        if let Some(f) = &mut r.polygon
-            && f.is_relative()
-        {
-            *f = base.join(&*f);
-        }
-    }
+    scenario.resolve_files(source.parent().unwrap_or(Path::new(".")));
     let scene = Scene::build(scenario, source).map_err(|e| err(e.to_string()))?;
     let outcome = run_scene(
         scene,

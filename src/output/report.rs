@@ -46,20 +46,7 @@ pub struct Table {
 impl Table {
     /// Parses the text of a talus CSV (rows of a different length are skipped).
     pub fn read_text(text: &str) -> Self {
-        let mut t = Table::default();
-        for line in text.lines() {
-            if let Some(note) = line.strip_prefix('#') {
-                t.notes.push(note.trim().to_string());
-            } else if t.names.is_empty() {
-                t.names = line.split(',').map(str::to_string).collect();
-            } else {
-                let row: Vec<String> = line.split(',').map(str::to_string).collect();
-                if row.len() == t.names.len() {
-                    t.rows.push(row);
-                }
-            }
-        }
-        t
+        Self::parse(text, None).unwrap_or_default()
     }
 
     /// Reads a talus CSV; `None` when the file does not exist.
@@ -71,6 +58,12 @@ impl Table {
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;
+        Self::parse(&text, Some(path)).map(Some)
+    }
+
+    /// `#` lines, the column names, then rows; with `strict`, a row of the wrong length is an
+    /// error naming the file and line, else it is skipped.
+    fn parse(text: &str, strict: Option<&Path>) -> Result<Self, ReportError> {
         let mut t = Table::default();
         for (k, line) in text.lines().enumerate() {
             if let Some(note) = line.strip_prefix('#') {
@@ -79,7 +72,9 @@ impl Table {
                 t.names = line.split(',').map(str::to_string).collect();
             } else {
                 let row: Vec<String> = line.split(',').map(str::to_string).collect();
-                if row.len() != t.names.len() {
+                if row.len() == t.names.len() {
+                    t.rows.push(row);
+                } else if let Some(path) = strict {
                     return Err(ReportError::Malformed {
                         path: path.to_path_buf(),
                         line: k + 1,
@@ -90,10 +85,9 @@ impl Table {
                         ),
                     });
                 }
-                t.rows.push(row);
             }
         }
-        Ok(Some(t))
+        Ok(t)
     }
 
     /// The index of column `name`.

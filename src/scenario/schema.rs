@@ -368,11 +368,14 @@ impl Scenario {
             source,
         })?;
         let mut scenario = Self::parse(&text, path)?;
-        let base = path.parent().unwrap_or(Path::new("."));
-        let t = &mut scenario.terrain;
-        // Files are resolved against the scenario's folder and, when they exist, made absolute,
-        // so that the resolved scenario written into a run directory runs (and `talus report`
-        // redraws its terrain) from anywhere.
+        scenario.resolve_files(path.parent().unwrap_or(Path::new(".")));
+        Ok(scenario)
+    }
+
+    /// Resolves the files the scenario names against `base` (the scenario's folder) and, when
+    /// they exist, makes them absolute, so that the resolved scenario written into a run
+    /// directory runs (and `talus report` redraws its terrain) from anywhere.
+    pub fn resolve_files(&mut self, base: &Path) {
         let resolve = |file: &mut PathBuf| {
             if file.is_relative() {
                 *file = base.join(&*file);
@@ -381,15 +384,15 @@ impl Scenario {
                 *file = abs;
             }
         };
+        let t = &mut self.terrain;
         for file in [&mut t.csv, &mut t.dem, &mut t.path].into_iter().flatten() {
             resolve(file);
         }
-        for r in &mut scenario.releases {
+        for r in &mut self.releases {
             if let Some(file) = &mut r.polygon {
                 resolve(file);
             }
         }
-        Ok(scenario)
     }
 
     /// Parses and validates scenario text; `path` names it in messages.
