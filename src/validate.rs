@@ -18,6 +18,69 @@ use crate::run::{RunOptions, run_scene};
 use crate::scenario::{Scenario, Scene};
 use crate::sph::rheology::MuI;
 
+/// Martin & Moyce (1952), column of width a and height 2a: (T, Z) with T = t √(2g/a),
+/// Z = x/a (DESIGN.md §5).
+pub const MARTIN_MOYCE: [(Real, Real); 5] = [
+    (0.832, 1.217),
+    (1.219, 1.474),
+    (1.997, 2.292),
+    (2.547, 2.995),
+    (3.345, 4.134),
+];
+
+/// The water dam break a × 2a, a = 0.1 m, Δx = a/20, inviscid water with tension: the case of
+/// `validate` and of tests/physics.rs.
+pub const DAM_BREAK: &str = r#"title = "Water dam break a x 2a, a = 0.1 m (Martin & Moyce 1952)"
+[terrain]
+points = [[0.0, 0.0], [1.0, 0.0]]
+upstream_wall = 0.4
+downstream_wall = 0.4
+[material]
+density = 1000.0
+rheology = { kind = "newtonian" }
+[numerics]
+dx = 0.005
+sound_speed = 20.0
+tension = true
+[[release]]
+s_start = 0.0
+s_end = 0.1
+thickness = 0.2
+[end]
+time = 0.25
+[output]
+interval = 0.001
+snapshot_every = 0
+"#;
+
+/// Inviscid water fed at q = 90 kg/(s·m) in a stream 3 cm deep (V = 3 m/s, Fr = 5.5) onto a
+/// flat frictionless bed, turned upward by a tall wall 0.4 m downstream: the case of
+/// `validate` and of tests/structures.rs.
+pub const STREAM_ON_TALL_WALL: &str = r#"title = "Steady stream turned by a tall wall"
+[terrain]
+points = [[0.0, 0.0], [0.6, 0.0]]
+upstream_wall = 0.1
+[material]
+density = 1000.0
+rheology = { kind = "newtonian" }
+[numerics]
+dx = 0.005
+sound_speed = 40.0
+[inflow]
+mass_rate = 90.0
+thickness = 0.03
+[[structure]]
+name = "tall wall"
+s = 0.4
+height = 1.0
+probe_distance = 0.2
+[end]
+time = 0.5
+[output]
+interval = 0.01
+snapshot_every = 0
+"#;
+
 /// One compared quantity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Check {
@@ -341,36 +404,7 @@ snapshot_every = 0
 
     /// The water dam break against Martin & Moyce (1952), a = 0.1 m, Δx = a/20.
     fn dam_break(&mut self) -> Result<(), ValidateError> {
-        const MM: [(Real, Real); 5] = [
-            (0.832, 1.217),
-            (1.219, 1.474),
-            (1.997, 2.292),
-            (2.547, 2.995),
-            (3.345, 4.134),
-        ];
-        let toml = r#"title = "Water dam break a x 2a, a = 0.1 m (Martin & Moyce 1952)"
-[terrain]
-points = [[0.0, 0.0], [1.0, 0.0]]
-upstream_wall = 0.4
-downstream_wall = 0.4
-[material]
-density = 1000.0
-rheology = { kind = "newtonian" }
-[numerics]
-dx = 0.005
-sound_speed = 20.0
-tension = true
-[[release]]
-s_start = 0.0
-s_end = 0.1
-thickness = 0.2
-[end]
-time = 0.25
-[output]
-interval = 0.001
-snapshot_every = 0
-"#;
-        let ran = self.run("dam_break", toml)?;
+        let ran = self.run("dam_break", DAM_BREAK)?;
         let series =
             std::fs::read_to_string(ran.scene_dir.join("timeseries.csv")).map_err(|e| {
                 ValidateError::Case {
@@ -389,10 +423,11 @@ snapshot_every = 0
                 .map(|(t, f)| (t * scale, f / 0.1))
                 .collect(),
         ));
-        chart
-            .series
-            .push(Series::dashed("Martin & Moyce (1952)", MM.to_vec()));
-        for (tt, z_ref) in MM {
+        chart.series.push(Series::dashed(
+            "Martin & Moyce (1952)",
+            MARTIN_MOYCE.to_vec(),
+        ));
+        for (tt, z_ref) in MARTIN_MOYCE {
             let k = t
                 .iter()
                 .enumerate()
@@ -424,31 +459,7 @@ snapshot_every = 0
 
     /// A steady stream turned by a tall wall against the momentum balance.
     fn stream_on_wall(&mut self) -> Result<(), ValidateError> {
-        let toml = r#"title = "Steady stream turned by a tall wall"
-[terrain]
-points = [[0.0, 0.0], [0.6, 0.0]]
-upstream_wall = 0.1
-[material]
-density = 1000.0
-rheology = { kind = "newtonian" }
-[numerics]
-dx = 0.005
-sound_speed = 40.0
-[inflow]
-mass_rate = 90.0
-thickness = 0.03
-[[structure]]
-name = "tall wall"
-s = 0.4
-height = 1.0
-probe_distance = 0.2
-[end]
-time = 0.5
-[output]
-interval = 0.01
-snapshot_every = 0
-"#;
-        let ran = self.run("stream_on_wall", toml)?;
+        let ran = self.run("stream_on_wall", STREAM_ON_TALL_WALL)?;
         let read = |f: &str| {
             std::fs::read_to_string(ran.scene_dir.join(f))
                 .map(|t| crate::output::report::Table::read_text(&t))

@@ -5,6 +5,7 @@ mod common;
 
 use talus::measure::FlowRecord;
 use talus::sph::Solver;
+use talus::validate::MARTIN_MOYCE;
 
 /// Advances to time `t` (s), recording the flow at every `every` (s).
 fn advance(solver: &mut Solver, t: f64, every: f64, records: &mut Vec<FlowRecord>) {
@@ -108,40 +109,10 @@ fn hydrostatic_column_stays_at_rest_with_hydrostatic_pressure() {
     assert!(checked > 500, "{checked} particles checked");
 }
 
-/// Martin & Moyce (1952), column of width a and height 2a: (T, Z) with T = t √(2g/a),
-/// Z = x/a (DESIGN.md §5).
-const MARTIN_MOYCE: [(f64, f64); 5] = [
-    (0.832, 1.217),
-    (1.219, 1.474),
-    (1.997, 2.292),
-    (2.547, 2.995),
-    (3.345, 4.134),
-];
-
 #[test]
 fn dam_break_front_against_martin_moyce() {
     let a: f64 = 0.1;
-    let mut scene = common::scene(
-        r#"
-[terrain]
-points = [[0.0, 0.0], [1.0, 0.0]]
-upstream_wall = 0.4
-downstream_wall = 0.4
-[material]
-density = 1000.0
-rheology = { kind = "newtonian" }
-[numerics]
-dx = 0.005
-sound_speed = 20.0
-tension = true
-[[release]]
-s_start = 0.0
-s_end = 0.1
-thickness = 0.2
-[end]
-time = 0.25
-"#,
-    );
+    let mut scene = common::scene(talus::validate::DAM_BREAK);
     let t_scale = (2.0 * 9.81 / a).sqrt();
     let mut records = Vec::new();
     let mut report = Vec::new();

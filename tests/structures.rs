@@ -4,33 +4,7 @@
 mod common;
 
 use common::data_rows;
-
-/// Inviscid water fed at q = 90 kg/(s·m) in a stream 3 cm deep (V = 3 m/s, Fr = 5.5) onto a
-/// flat frictionless bed, turned upward by a tall wall 0.4 m downstream.
-const STREAM_ON_TALL_WALL: &str = r#"
-[terrain]
-points = [[0.0, 0.0], [0.6, 0.0]]
-upstream_wall = 0.1
-[material]
-density = 1000.0
-rheology = { kind = "newtonian" }
-[numerics]
-dx = 0.005
-sound_speed = 40.0
-[inflow]
-mass_rate = 90.0
-thickness = 0.03
-[[structure]]
-name = "tall wall"
-s = 0.4
-height = 1.0
-probe_distance = 0.2
-[end]
-time = 0.5
-[output]
-interval = 0.01
-snapshot_every = 0
-"#;
+use talus::validate::STREAM_ON_TALL_WALL;
 
 #[test]
 fn a_steady_stream_turned_by_a_tall_wall_loads_it_with_its_momentum_flux() {
