@@ -109,6 +109,84 @@ fn hydrostatic_column_stays_at_rest_with_hydrostatic_pressure() {
     assert!(checked > 500, "{checked} particles checked");
 }
 
+/// The dam-break column held in a closed box, with tension and without the density filter:
+/// nothing but the equations and the walls keeps it at rest.
+const TENSION_BOX: &str = r#"
+[terrain]
+points = [[0.0, 0.0], [0.1, 0.0]]
+upstream_wall = 0.4
+downstream_wall = 0.4
+[material]
+density = 1000.0
+rheology = { kind = "newtonian" }
+[numerics]
+dx = 0.005
+sound_speed = 20.0
+tension = true
+density_filter_interval = 0
+[[release]]
+s_start = 0.0
+s_end = 0.1
+thickness = 0.2
+[end]
+time = 0.8
+"#;
+
+#[test]
+fn water_with_tension_stays_at_rest_in_a_box_without_the_density_filter() {
+    // Where the free surface meets a side wall the top particles swing below ρ₀. The wall
+    // force must then use the particle's own (negative) pressure, as its mirror particles do:
+    // pushing with a positive floor pressure there does work the density equation never
+    // books, and this column blew up in 0.11 s (speeds of 3 m/s) before that was so.
+    let mut scene = common::scene(TENSION_BOX);
+    let mut records = Vec::new();
+    advance(&mut scene.solver, 0.8, 0.01, &mut records);
+    let (g, h): (f64, f64) = (9.81, 0.2);
+    let limit = 0.01 * (g * h).sqrt();
+    // The settling allowance of the hydrostatic test above (0.2 s for a 0.1 m column), for a
+    // column twice as tall: the lattice start's sloshing is damped by α = 0.01 alone.
+    let settled = records
+        .iter()
+        .filter(|r| r.time > 0.4)
+        .map(|r| r.max_speed)
+        .fold(0.0, f64::max);
+    assert!(
+        settled < limit,
+        "largest speed after settling {settled} m/s ≥ 1 % of √(gH) = {limit} m/s"
+    );
+}
+
+#[test]
+fn dam_break_front_does_not_depend_on_the_speed_of_sound() {
+    // Weak compressibility changes the flow by O(Ma²): with |u| ≤ 2√(g 2a) = 2.8 m/s,
+    // Ma² ≤ 2 % at c = 20 m/s and 0.5 % at c = 40 m/s, so the fronts may differ by about
+    // 2 %; 3 % allows for the front being one particle. (Before the wall force used
+    // negative pressures, the two differed by 8 % at T = 2.)
+    let a: f64 = 0.1;
+    let t_scale = (2.0 * 9.81 / a).sqrt();
+    let fronts = |c: &str| {
+        let text =
+            talus::validate::DAM_BREAK.replace("sound_speed = 20.0", &format!("sound_speed = {c}"));
+        let mut scene = common::scene(&text);
+        let mut records = Vec::new();
+        let mut out = Vec::new();
+        for t_star in [1.997, 3.345] {
+            advance(&mut scene.solver, t_star / t_scale, 1e9, &mut records);
+            out.push(records.last().unwrap().front);
+        }
+        out
+    };
+    let (slow, fast) = (fronts("20.0"), fronts("40.0"));
+    for (z20, z40) in slow.iter().zip(&fast) {
+        let rel = (z20 - z40) / z40;
+        assert!(
+            rel.abs() < 0.03,
+            "front {z20:.4} m at c = 20 m/s against {z40:.4} m at c = 40 m/s: {:+.1} %",
+            100.0 * rel
+        );
+    }
+}
+
 #[test]
 fn dam_break_front_against_martin_moyce() {
     let a: f64 = 0.1;
@@ -124,14 +202,12 @@ fn dam_break_front_against_martin_moyce() {
     eprintln!("(T, Z Martin & Moyce, Z talus, relative difference): {report:?}");
     for (t_star, z_exp, z, rel) in report {
         // The inviscid model, released instantly, leads the experiment at every time (the
-        // experiment's gate took time to open, and its bed and water were not inviscid); the
-        // lead shrinks as the surge develops. Water carries tension here: without it the density
-        // floor at ρ₀ adds pressure to the expanding column and the lead grows by 1–4 points.
-        // Measured with tension at a/20 (this test): +12, +15, +11, +9, +6 %; at a/40
-        // +14, +18, +15, +12, +10 %; at a/80 +13, +18, +16, +14, +12 %: the lead does not
-        // shrink with resolution, so it is the model's, not the discretisation's. The issue's
-        // ±10 % band is met from T ≈ 2.5 on at a/20; this test bounds the lead at 20 % so that
-        // a real change in the solver shows.
+        // experiment's gate took time to open, and its bed and water were not inviscid). The
+        // lead is the model's, not the discretisation's: measured with tension at a/20 (this
+        // test) +11, +17, +14, +11, +10 %; at a/40 +14, +19, +15, +13, +11 %; the same within
+        // 1 point at c = 20, 40 and 80 m/s and with or without the density filter. It builds
+        // up before T ≈ 1.2 and then stays (the front speeds agree after that). This test
+        // bounds the lead at 20 % so that a real change in the solver shows.
         assert!(
             rel > 0.0,
             "at T = {t_star}: Z = {z:.3} trails the experiment's {z_exp}"

@@ -227,9 +227,17 @@ impl WallModel {
             // A particle at a wall is taken to carry at least the pressure of the top particle
             // layer, ρ g Δx/2: a lone particle landing on the bed, or the thin tail of a flow,
             // has no neighbours to give it pressure, and would otherwise sink until the guard
-            // caught it; in any flow deeper than one layer this floor never binds.
+            // caught it; in any flow deeper than one layer this floor never binds. Under
+            // tension (negative P, water only) the mirror particles pull as the particle's own
+            // neighbours do, with no floor: a positive floor there would push where the
+            // density equation books no compression, feeding energy into the particles where
+            // a free surface meets a wall until the column blows up.
             WallForce::VirtualLattice => {
-                let p_wall = p.max(rho * self.hydrostatic_scale);
+                let p_wall = if p < 0.0 {
+                    p
+                } else {
+                    p.max(rho * self.hydrostatic_scale)
+                };
                 let s = (p / (rho * self.hydrostatic_scale)).clamp(0.0, 1.0);
                 acc -= c.lattice * (2.0 * p_wall / rho)
                     + c.lattice_hydrostatic
