@@ -1,11 +1,14 @@
 //! One solver step on ~20 000 particles: a water dam break (one neighbour pass for continuity,
 //! one for momentum) and a granular Mohr–Coulomb block (the strain-rate pass as well), with 1
-//! and 2 threads. Criterion reports elements (particle-steps) per second.
+//! and 2 threads; then each stage of the step alone (neighbour list, walls, velocity-gradient
+//! pass, force pass, integration), so that the share of each shows. Criterion reports
+//! elements (particle-steps, or particles through one stage) per second.
 
 use std::path::Path;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use talus::scenario::{Scenario, Scene};
+use talus::sph::Stage;
 
 const DAM_BREAK: &str = r#"
 [terrain]
@@ -50,21 +53,27 @@ fn scene(text: &str) -> Scene {
     Scene::build(s, Path::new("bench.toml")).expect("bench scene")
 }
 
+/// A pool of `threads` threads and the scene after 20 steps: the flow has started, so that a
+/// step is a typical one.
+fn started(text: &str, threads: usize) -> (rayon::ThreadPool, Scene) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let mut scene = scene(text);
+    pool.install(|| {
+        for _ in 0..20 {
+            scene.solver.step(1.0).unwrap();
+        }
+    });
+    (pool, scene)
+}
+
 fn bench_steps(c: &mut Criterion) {
     for (name, text) in [("dam_break", DAM_BREAK), ("granular", GRANULAR)] {
         for threads in [1, 2] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            let mut scene = scene(text);
+            let (pool, mut scene) = started(text, threads);
             let n = scene.solver.particles().len() as u64;
-            // Let the flow start so that the step is a typical one.
-            pool.install(|| {
-                for _ in 0..20 {
-                    scene.solver.step(1.0).unwrap();
-                }
-            });
             let mut group = c.benchmark_group(format!("step/{name}"));
             group.throughput(Throughput::Elements(n));
             group.sample_size(20);
@@ -76,5 +85,28 @@ fn bench_steps(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_steps);
+fn bench_stages(c: &mut Criterion) {
+    let stages = [
+        ("neighbour_list", Stage::Neighbours),
+        ("walls", Stage::Walls),
+        ("velocity_gradient_pass", Stage::VelocityGradient),
+        ("force_pass", Stage::Forces),
+        ("integration", Stage::Integration),
+    ];
+    for (name, text) in [("dam_break", DAM_BREAK), ("granular", GRANULAR)] {
+        let (pool, mut scene) = started(text, 2);
+        let n = scene.solver.particles().len() as u64;
+        let mut group = c.benchmark_group(format!("stage/{name}"));
+        group.throughput(Throughput::Elements(n));
+        group.sample_size(20);
+        for (stage_name, stage) in stages {
+            group.bench_function(format!("{stage_name}_{n}_particles_2_threads"), |b| {
+                b.iter(|| pool.install(|| scene.solver.run_stage(stage)))
+            });
+        }
+        group.finish();
+    }
+}
+
+criterion_group!(benches, bench_steps, bench_stages);
 criterion_main!(benches);

@@ -14,4 +14,4 @@ pub mod timestep;
 
 pub use params::{GuardLimits, Numerics};
 pub use particles::Particles;
-pub use solver::{Solver, SolverError};
+pub use solver::{Solver, SolverError, Stage};

@@ -58,10 +58,56 @@ pub struct Rates {
     pub wall_acc: Vec2,
     /// dρ/dt, walls included (kg/m³/s).
     pub drho: Real,
-    /// The walls around the particle.
-    pub wall: WallContact,
     /// Neighbours within 2h, itself excluded.
     pub neighbours: u32,
+}
+
+/// Particles per block of [`WallContacts`].
+const WALL_BLOCK: usize = 1024;
+/// The slot of a particle that no wall is within reach of.
+const NO_WALL: u32 = u32::MAX;
+
+/// The wall geometry of the particles that have a wall within 2h, stored for those alone: in
+/// a flow on a bed most particles have none, and a [`WallContact`] is 128 bytes. Particles
+/// are taken in fixed blocks, each with its own list, so that the lists are filled in
+/// parallel, in particle order whatever the threads, and keep their capacity from step to
+/// step.
+#[derive(Clone, Debug, Default)]
+pub struct WallContacts {
+    blocks: Vec<Vec<WallContact>>,
+    /// Per particle: its index in its block's list, or [`NO_WALL`].
+    slot: Vec<u32>,
+}
+
+impl WallContacts {
+    /// The walls around particle `i` ([`WallContact::NONE`] when none is within 2h).
+    #[inline]
+    pub fn get(&self, i: usize) -> &WallContact {
+        match self.slot.get(i) {
+            Some(&k) if k != NO_WALL => &self.blocks[i / WALL_BLOCK][k as usize],
+            _ => &WallContact::NONE,
+        }
+    }
+
+    /// How many particles have a wall within 2h.
+    pub fn len(&self) -> usize {
+        self.blocks.iter().map(Vec::len).sum()
+    }
+
+    /// Whether no particle has a wall within 2h.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn heap_bytes(&self) -> usize {
+        self.slot.capacity() * 4
+            + self.blocks.capacity() * std::mem::size_of::<Vec<WallContact>>()
+            + self
+                .blocks
+                .iter()
+                .map(|b| b.capacity() * std::mem::size_of::<WallContact>())
+                .sum::<usize>()
+    }
 }
 
 /// The box a particle must stay in; leaving through an open profile end is outflow, leaving
@@ -158,6 +204,22 @@ pub struct StepReport {
     pub limits: TimeStepLimits,
 }
 
+/// One stage of [`Solver::step`], in the order a step runs them (see [`Solver::run_stage`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// The cell-linked neighbour list, rebuilt by counting sort, and the particles reordered
+    /// by cell.
+    Neighbours,
+    /// The wall geometry within 2h of each particle.
+    Walls,
+    /// Pass 1: pressure, dρ/dt and the velocity gradient → ε̇ → ζ → τ.
+    VelocityGradient,
+    /// Pass 2: σ/ρ², then du/dt with artificial viscosity, gravity and the wall force.
+    Forces,
+    /// Kick, friction, drift, wall guard and the per-particle checks.
+    Integration,
+}
+
 // Per-particle flags set in the parallel integration and read serially after it.
 const GUARDED: u8 = 1;
 const NON_FINITE: u8 = 2;
@@ -187,6 +249,7 @@ pub struct Solver {
     /// σ/ρ² per particle: (xx, xz, zz) (m⁵/(kg s²)… i.e. Pa·m⁶/kg²).
     sigma_over_rho2: Vec<[Real; 3]>,
     rates: Vec<Rates>,
+    wall_contacts: WallContacts,
     flags: Vec<u8>,
     cells: CellList,
     scratch: PermuteScratch,
@@ -250,6 +313,7 @@ impl Solver {
             stress: Vec::with_capacity(n),
             sigma_over_rho2: Vec::with_capacity(n),
             rates: Vec::with_capacity(n),
+            wall_contacts: WallContacts::default(),
             flags: Vec::with_capacity(n),
             cells: CellList::default(),
             scratch: PermuteScratch::default(),
@@ -326,6 +390,11 @@ impl Solver {
     pub fn rates(&self) -> &[Rates] {
         &self.rates
     }
+    /// The wall geometry around each particle, as found at the last step.
+    pub fn wall_contacts(&self) -> &WallContacts {
+        &self.wall_contacts
+    }
+
     /// The walls.
     pub fn walls(&self) -> &Walls {
         &self.walls
@@ -385,6 +454,7 @@ impl Solver {
             + self.stress.capacity() * std::mem::size_of::<Stress>()
             + self.sigma_over_rho2.capacity() * 24
             + self.rates.capacity() * std::mem::size_of::<Rates>()
+            + self.wall_contacts.heap_bytes()
             + self.flags.capacity()
             + self.cells.heap_bytes()
             + self.scratch.heap_bytes()
@@ -408,15 +478,37 @@ impl Solver {
     pub fn evaluate(&mut self) {
         self.sort();
         self.update_pressure();
+        self.find_wall_contacts();
         self.pass_density_and_stress();
         self.update_stress_over_rho2();
         self.pass_momentum();
+    }
+
+    /// Runs one stage of [`Solver::step`] alone on the current state, for the per-stage
+    /// benchmarks (`benches/step.rs`). A stage reads what the stages before it left; run
+    /// alone, [`Stage::Integration`] advances by the last step's length and skips the
+    /// removal and diagnosis that follow it in a step. A run uses [`Solver::step`].
+    pub fn run_stage(&mut self, stage: Stage) {
+        match stage {
+            Stage::Neighbours => self.sort(),
+            Stage::Walls => self.find_wall_contacts(),
+            Stage::VelocityGradient => {
+                self.update_pressure();
+                self.pass_density_and_stress();
+            }
+            Stage::Forces => {
+                self.update_stress_over_rho2();
+                self.pass_momentum();
+            }
+            Stage::Integration => self.integrate(self.last.map_or(0.0, |s| s.dt)),
+        }
     }
 
     /// Advances one step, at most `dt_max` long (s).
     pub fn step(&mut self, dt_max: Real) -> Result<StepReport, SolverError> {
         self.sort();
         self.update_pressure();
+        self.find_wall_contacts();
         self.pass_density_and_stress();
         let limits = self.limits();
         let dt = limits.dt().min(dt_max);
@@ -482,6 +574,32 @@ impl Solver {
             .for_each(|(p, &rho)| *p = eos.pressure(rho));
     }
 
+    /// The walls within 2h of each particle, for the two passes and the integration.
+    fn find_wall_contacts(&mut self) {
+        let n = self.particles.len();
+        let (walls, model, kernel, g) = (&self.walls, &self.wall_model, &self.kernel, self.gravity);
+        let x = &self.particles.x;
+        let WallContacts { blocks, slot } = &mut self.wall_contacts;
+        blocks.resize_with(n.div_ceil(WALL_BLOCK), Vec::new);
+        slot.resize(n, NO_WALL);
+        blocks
+            .par_iter_mut()
+            .zip(slot.par_chunks_mut(WALL_BLOCK))
+            .enumerate()
+            .for_each(|(b, (found, slots))| {
+                found.clear();
+                for (k, s) in slots.iter_mut().enumerate() {
+                    let contact = model.contact(walls, kernel, x[b * WALL_BLOCK + k], g);
+                    *s = if contact.touches() {
+                        found.push(contact);
+                        (found.len() - 1) as u32
+                    } else {
+                        NO_WALL
+                    };
+                }
+            });
+    }
+
     /// Pass 1: dρ/dt (Eq. 5, walls included), neighbour counts, wall geometry and, unless the
     /// material is inviscid, ε̇ → ζ → τ.
     fn pass_density_and_stress(&mut self) {
@@ -498,7 +616,7 @@ impl Solver {
         self.rates.resize(n, Rates::default());
         let (kernel, cells, particles, pressure) =
             (&self.kernel, &self.cells, &self.particles, &self.pressure);
-        let (walls, wall_model, gravity) = (&self.walls, &self.wall_model, self.gravity);
+        let (wall_model, contacts) = (&self.wall_model, &self.wall_contacts);
         let rheology = self.rheology.as_ref();
         let correct = self.numerics.gradient_correction;
         let r2max = kernel.support() * kernel.support();
@@ -508,7 +626,7 @@ impl Solver {
             .zip(self.rates.par_iter_mut())
             .enumerate()
             .for_each(|(i, (stress, rates))| {
-                let (xi, ui, rhoi) = (particles.x[i], particles.u[i], particles.rho[i]);
+                let (ui, rhoi) = (particles.u[i], particles.rho[i]);
                 let mut drho = 0.0;
                 let mut count = 0u32;
                 // (∇u)ₐ = Σᵦ (mᵦ/ρᵦ)(uᵦ − uₐ) ⊗ ∇ₐWₐᵦ
@@ -537,11 +655,9 @@ impl Solver {
                         }
                     }
                 });
-                let wall = wall_model.contact(walls, kernel, xi, gravity);
-                drho += wall_model.density_rate(&wall, ui, rhoi);
+                drho += wall_model.density_rate(contacts.get(i), ui, rhoi);
                 *rates = Rates {
                     drho,
-                    wall,
                     neighbours: count,
                     ..Rates::default()
                 };
@@ -592,8 +708,12 @@ impl Solver {
     /// drift where the velocity divergence is mis-estimated (free surfaces, stretching flows);
     /// this removes the drift.
     fn filter_density(&mut self) {
-        let (kernel, cells, particles, rates) =
-            (&self.kernel, &self.cells, &self.particles, &self.rates);
+        let (kernel, cells, particles, contacts) = (
+            &self.kernel,
+            &self.cells,
+            &self.particles,
+            &self.wall_contacts,
+        );
         let eos = self.eos;
         let (rho0, c2) = (eos.rho0, eos.c * eos.c);
         let floor = if eos.tension {
@@ -616,7 +736,7 @@ impl Solver {
                     excess += vw * (particles.rho[j] - rho0);
                     share += vw;
                 });
-                let wall = &rates[i].wall;
+                let wall = contacts.get(i);
                 let rho = particles.rho[i];
                 excess +=
                     (eos.pressure(rho) * wall.virtual_fraction + rho * wall.virtual_head) / c2;
@@ -652,6 +772,7 @@ impl Solver {
             &self.sigma_over_rho2,
         );
         let (wall_model, gravity) = (&self.wall_model, self.gravity);
+        let contacts = &self.wall_contacts;
         let h = kernel.h;
         let c = self.numerics.sound_speed;
         let av = self.numerics.artificial_viscosity;
@@ -685,7 +806,7 @@ impl Solver {
                     acc.x += mj * (sxx * gw.x + sxz * gw.y);
                     acc.y += mj * (sxz * gw.x + szz * gw.y);
                 });
-                let wall_acc = wall_model.acceleration(&out.wall, ui, pressure[i], rhoi, mi);
+                let wall_acc = wall_model.acceleration(contacts.get(i), ui, pressure[i], rhoi, mi);
                 out.wall_acc = wall_acc;
                 out.acc = acc + gravity + wall_acc;
             });
@@ -715,6 +836,7 @@ impl Solver {
         self.flags.clear();
         self.flags.resize(n, 0);
         let (walls, rates, friction) = (&self.walls, &self.rates, &self.wall_friction);
+        let contacts = &self.wall_contacts;
         let min_gap = self.numerics.guard_distance * self.numerics.dx;
         let dx = self.numerics.dx;
         let (rho0, band) = (self.eos.rho0, self.guards.max_density_deviation);
@@ -731,7 +853,7 @@ impl Solver {
             .zip(self.flags.par_iter_mut())
             .enumerate()
             .for_each(|(i, (((x, u), rho), flag))| {
-                let r = &rates[i];
+                let (r, wall) = (&rates[i], contacts.get(i));
                 // Kick, with the wall's tangential reaction; the inflow buffer moves as
                 // prescribed.
                 let buffered = inlet.is_some_and(|f| f.in_buffer(*x));
@@ -748,8 +870,8 @@ impl Solver {
                 }
                 if buffered {
                     v = inlet.map_or(v, |f| f.velocity());
-                } else if r.wall.touches() {
-                    match friction[r.wall.owner as usize] {
+                } else if wall.touches() {
+                    match friction[wall.owner as usize] {
                         BedFriction::None => {}
                         BedFriction::Coulomb { angle } => {
                             v = boundary::coulomb_friction(
@@ -760,7 +882,7 @@ impl Solver {
                             )
                         }
                         BedFriction::NoSlip => {
-                            if r.wall.distance < dx {
+                            if wall.distance < dx {
                                 v = boundary::no_slip(v, r.wall_acc);
                             }
                         }
@@ -771,7 +893,7 @@ impl Solver {
                 // A particle farther than 2h from every wall at the start of the step cannot
                 // reach one: the acoustic and force limits keep a step's travel below
                 // C h + C² h = 0.31 h (defaults), so only wall neighbours are guarded.
-                if r.wall.touches()
+                if wall.touches()
                     && !buffered
                     && let Some((p_new, v_new)) = boundary::guard(walls, p, v, min_gap)
                 {
