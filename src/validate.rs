@@ -145,6 +145,7 @@ pub fn validate(
     let cases: Vec<(&str, CaseFn)> = if full {
         vec![
             ("bagnold", |v| v.bagnold(&[10, 20, 40])),
+            ("paper_film", |v| v.paper_film(&[10, 20, 40], true)),
             ("dam_break", Validator::dam_break),
             ("stream_on_wall", Validator::stream_on_wall),
             ("flume_slopes", Validator::flume_slopes),
@@ -154,6 +155,7 @@ pub fn validate(
     } else {
         vec![
             ("bagnold", |v| v.bagnold(&[10])),
+            ("paper_film", |v| v.paper_film(&[10], false)),
             ("dam_break", Validator::dam_break),
             ("stream_on_wall", Validator::stream_on_wall),
         ]
@@ -400,6 +402,156 @@ snapshot_every = 0
             "Bagnold's profile against talus at each resolution",
             &chart,
         )
+    }
+
+    /// The steady depth of the paper's Mohr–Coulomb model at a fixed flow rate, where a
+    /// closed form exists: on a slope with tan θ < sin φ the driving shear stress
+    /// ρ g sin θ (h − z) stays below the yield stress (P + σₐ) sin φ = ρ g cos θ sin φ (h − z)
+    /// at every depth, so the material never yields and flows as a Newtonian film at its cap
+    /// ζ (Lachamp et al. 2002, Eqs. 9 and 12: ζ⁰_max below v_c, ζ¹_max above):
+    /// u(z) = ρ g sin θ (h z − z²/2)/ζ, q = ρ² g sin θ h³/(3ζ), so h(q) = (3ζq/(ρ² g sin θ))^⅓.
+    /// A periodic strip on 20° (tan 20° = 0.364 < sin 27° = 0.454), h = 1 cm, no-slip bed: the
+    /// depth at the measured flow rate is compared with the depth the strip holds.
+    fn paper_film(&mut self, resolutions: &[u32], both_caps: bool) -> Result<(), ValidateError> {
+        let (h, theta_deg, rho, g): (Real, Real, Real, Real) = (0.01, 20.0, 1500.0, 9.81);
+        let sin_theta = theta_deg.to_radians().sin();
+        // Table 1: every particle below v_c = 0.2 m/s (u_s = 1.7 mm/s), so the dead-zone cap
+        // ζ⁰_max = 150 Pa·s applies throughout; with v_c = 0 the flowing cap ζ¹_max = 0.5 Pa·s
+        // does (u_s = 0.50 m/s). Steady after a few ρh²/ζ: 1 ms and 0.3 s.
+        let mut caps = vec![(
+            "dead-zone cap ζ⁰_max = 150 Pa·s (Table 1)",
+            "ζ⁰_max = 150 Pa·s",
+            "",
+            150.0,
+            0.03,
+        )];
+        if both_caps {
+            caps.push((
+                "flowing cap ζ¹_max = 0.5 Pa·s (v_c = 0)",
+                "ζ¹_max = 0.5 Pa·s",
+                ", critical_speed = 0.0",
+                0.5,
+                1.5,
+            ));
+        }
+        for (k, &(label, short, extra, zeta, time)) in caps.iter().enumerate() {
+            let exact_u = |z: Real| rho * g * sin_theta * (h * z - 0.5 * z * z) / zeta;
+            let u_s = exact_u(h);
+            let mut chart = Chart::new(
+                format!("Paper's model on 20°, {short}: a Newtonian film"),
+                "u / u_s (exact surface speed)",
+                "height above the bed z / h",
+            );
+            chart.series.push(Series::dashed(
+                "exact: u = ρ g sin θ (h z − z²/2)/ζ",
+                (0..=40)
+                    .map(|j| {
+                        let z = h * j as Real / 40.0;
+                        (exact_u(z) / u_s, z / h)
+                    })
+                    .collect(),
+            ));
+            let mut errors = Vec::new();
+            for &n in resolutions {
+                let dx = h / n as Real;
+                let length = 20.0 * dx;
+                // No artificial viscosity: its shear stress α c h ρ γ̇/8 would be 7 % of ζ¹_max.
+                let toml = format!(
+                    r#"title = "The paper's model on 20 degrees, {label}, h/{n}"
+[terrain]
+points = [[0.0, 0.0], [{length}, 0.0]]
+[periodic]
+slope = {theta_deg}
+[material]
+density = {rho}
+rheology = {{ kind = "mohr_coulomb"{extra} }}
+[bed]
+friction = {{ kind = "no_slip" }}
+[numerics]
+dx = {dx}
+sound_speed = 15.0
+gradient_correction = true
+artificial_viscosity = {{ alpha = 0.0 }}
+[[release]]
+s_start = 0.0
+s_end = {length}
+thickness = {h}
+[end]
+time = {time}
+[output]
+interval = {interval}
+snapshot_every = 0
+"#,
+                    interval = time / 10.0
+                );
+                let ran = self.run(&format!("paper_film_{k}_h{n}"), &toml)?;
+                // q = Σ m u / L, each particle's mass ρ Δx² per metre of width.
+                let q =
+                    rho * dx * dx * ran.solver_particles.iter().map(|p| p.2).sum::<Real>() / length;
+                let q_exact = rho * rho * g * sin_theta * h.powi(3) / (3.0 * zeta);
+                let h_q = (3.0 * zeta * q / (rho * rho * g * sin_theta)).cbrt();
+                let rel = (h_q - h) / h;
+                errors.push((dx, rel.abs()));
+                let mut sums = vec![(0.0, 0usize); n as usize + 2];
+                for &(_, z, u) in &ran.solver_particles {
+                    let j = ((z / dx) as usize).min(sums.len() - 1);
+                    sums[j].0 += u;
+                    sums[j].1 += 1;
+                }
+                chart.series.push(Series::line(
+                    format!("talus, Δx = h/{n}"),
+                    sums.iter()
+                        .enumerate()
+                        .filter(|(_, s)| s.1 > 0)
+                        .map(|(j, s)| (s.0 / s.1 as Real / u_s, (j as Real + 0.5) * dx / h))
+                        .collect(),
+                ));
+                // The no-slip bed holds the first particle layer, at Δx/2, at rest: the film
+                // flows as if its bed were Δx/2 higher, q ∝ (h − Δx/2)³, so the depth at the
+                // measured flow rate is short by Δx/(2h). That bound is the band.
+                let band = dx / (2.0 * h);
+                self.checks.push(Check {
+                    case: "paper_film".into(),
+                    quantity: format!(
+                        "depth at the measured flow rate, {label}, Δx = h/{n}"
+                    ),
+                    reference: format!(
+                        "h = (3ζq/(ρ² g sin θ))^⅓ = {:.2} mm at q = {q_exact:.4} kg/(s·m)",
+                        1000.0 * h
+                    ),
+                    result: format!("q = {q:.4} kg/(s·m), h(q) = {:.3} mm", 1000.0 * h_q),
+                    difference: format!("{:+.2} %", 100.0 * rel),
+                    band: format!("±{:.2} % (Δx/2h, the pinned first layer)", 100.0 * band),
+                    pass: Some(rel.abs() <= band),
+                    options: format!(
+                        "paper's Mohr–Coulomb (φ = 27°), {label}, no-slip bed, gradient correction, no artificial viscosity, periodic strip 20 Δx, {time} s from rest"
+                    ),
+                });
+            }
+            if errors.len() > 1 {
+                let falls = errors.windows(2).all(|w| w[1].1 < w[0].1);
+                self.checks.push(Check {
+                    case: "paper_film".into(),
+                    quantity: format!("the depth error falls as Δx falls, {label}"),
+                    reference: "convergence".into(),
+                    result: errors
+                        .iter()
+                        .map(|(dx, e)| format!("{:.2} % at Δx = {} mm", 100.0 * e, 1000.0 * dx))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    difference: String::new(),
+                    band: "strictly decreasing".into(),
+                    pass: Some(falls),
+                    options: String::new(),
+                });
+            }
+            self.figure(
+                &format!("paper_film_{k}"),
+                &format!("The paper's model on 20° ({label}) against its closed form"),
+                &chart,
+            )?;
+        }
+        Ok(())
     }
 
     /// The water dam break against Martin & Moyce (1952), a = 0.1 m, Δx = a/20.
