@@ -1,8 +1,9 @@
 //! `talus bench`: solver throughput on a water dam break and a granular flume block, at
 //! several particle counts and thread counts.
 //!
-//! For each case: the scene is built, a few steps are taken to settle the time step and the
-//! memory, then `repeats` timed batches of `steps` steps; the figures are medians over the
+//! For each case: the scene is built, run for `flow_time` simulated seconds (0: not at all)
+//! so that the timed steps are those of a flow under way, a few steps more settle the time
+//! step and the memory, then `repeats` timed batches of `steps` steps; the figures are medians over the
 //! batches. Reported: particle-steps per second, wall seconds per simulated second (wall time
 //! of a step over its Δt), and bytes per particle (the solver's heap over its particles).
 
@@ -99,13 +100,14 @@ fn median(v: &mut [Real]) -> Real {
     v[v.len() / 2]
 }
 
-/// Measures one case.
+/// Measures one case, after `flow_time` simulated seconds (s).
 pub fn measure(
     case: &'static str,
     toml: &str,
     threads: usize,
     steps: usize,
     repeats: usize,
+    flow_time: Real,
 ) -> Result<BenchRow, BenchError> {
     let err = |particles: usize, message: String| BenchError {
         case,
@@ -123,6 +125,11 @@ pub fn measure(
     pool.install(|| {
         let solver = &mut scene.solver;
         solver.evaluate();
+        while solver.time() < flow_time {
+            solver
+                .step(Real::INFINITY)
+                .map_err(|e| err(n, e.to_string()))?;
+        }
         for _ in 0..3 {
             solver
                 .step(Real::INFINITY)

@@ -17,6 +17,16 @@ struct Cli {
     command: Command,
 }
 
+/// A `talus bench` case.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
+enum BenchCase {
+    /// A water column a × 2a (a = 0.1 m) in a closed tank.
+    DamBreak,
+    /// A block of glass beads on the paper's 30° flume, Table 1 rheology.
+    Granular,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Run a scenario and write its results to a run directory.
@@ -52,6 +62,14 @@ enum Command {
         /// Timed batches (the figures are their medians).
         #[arg(long, default_value_t = 5)]
         repeats: usize,
+        /// Simulated time (s) to run before timing, so that the flow is under way: 0 times the
+        /// first steps from the initial lattice; 0.1 has the dam-break column half collapsed
+        /// (T = t √(2g/a) = 1.4) and the granular block sliding.
+        #[arg(long, default_value_t = 0.0)]
+        flow_time: f64,
+        /// Cases, comma-separated: `dam_break`, `granular`.
+        #[arg(long, value_delimiter = ',', default_value = "dam_break,granular")]
+        cases: Vec<BenchCase>,
     },
     /// Run a scenario at successive particle spacings: each run's cost, its headline results
     /// and their estimated error, and the chart of error against wall time.
@@ -141,11 +159,16 @@ fn main() -> ExitCode {
             threads,
             steps,
             repeats,
+            flow_time,
+            cases,
         } => {
             println!(
-                "case,particles,threads,particle_steps_per_s,wall_s_per_simulated_s,bytes_per_particle,dt_s"
+                "case,particles,threads,flow_time_s,particle_steps_per_s,wall_s_per_simulated_s,bytes_per_particle,dt_s"
             );
-            for case in ["dam break", "granular flume"] {
+            for case in cases.iter().map(|c| match c {
+                BenchCase::DamBreak => "dam break",
+                BenchCase::Granular => "granular flume",
+            }) {
                 for &n in &sizes {
                     let toml = if case == "dam break" {
                         talus::bench::dam_break_scenario(n)
@@ -153,12 +176,13 @@ fn main() -> ExitCode {
                         talus::bench::granular_scenario(n)
                     };
                     for &t in &threads {
-                        match talus::bench::measure(case, &toml, t, steps, repeats) {
+                        match talus::bench::measure(case, &toml, t, steps, repeats, flow_time) {
                             Ok(r) => println!(
-                                "{},{},{},{:.4e},{:.4e},{:.1},{:.3e}",
+                                "{},{},{},{},{:.4e},{:.4e},{:.1},{:.3e}",
                                 r.case,
                                 r.particles,
                                 r.threads,
+                                flow_time,
                                 r.particle_steps_per_s,
                                 r.wall_per_simulated_s,
                                 r.bytes_per_particle,

@@ -596,6 +596,8 @@ fn bench_prints_one_row_per_case_size_and_thread_count() {
             "2",
             "--repeats",
             "1",
+            "--flow-time",
+            "0.002",
         ],
         dir.path(),
     );
@@ -612,8 +614,9 @@ fn bench_prints_one_row_per_case_size_and_thread_count() {
         .collect();
     assert_eq!(rows.len(), 2 * 2 * 2, "{text}");
     for r in &rows {
-        let rate: f64 = r[3].parse().unwrap();
-        let bytes: f64 = r[5].parse().unwrap();
+        assert_eq!(r[3], "0.002", "{r:?}");
+        let rate: f64 = r[4].parse().unwrap();
+        let bytes: f64 = r[6].parse().unwrap();
         assert!(rate > 0.0 && bytes > 50.0, "{r:?}");
     }
 }

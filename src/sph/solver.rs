@@ -248,6 +248,8 @@ pub struct Solver {
     stress: Vec<Stress>,
     /// σ/ρ² per particle: (xx, xz, zz) (m⁵/(kg s²)… i.e. Pa·m⁶/kg²).
     sigma_over_rho2: Vec<[Real; 3]>,
+    /// −P/ρ² per particle, in place of σ/ρ² when the material is inviscid (τ = 0).
+    minus_p_over_rho2: Vec<Real>,
     rates: Vec<Rates>,
     wall_contacts: WallContacts,
     flags: Vec<u8>,
@@ -311,7 +313,8 @@ impl Solver {
             initial_count: n as u64,
             pressure: Vec::with_capacity(n),
             stress: Vec::with_capacity(n),
-            sigma_over_rho2: Vec::with_capacity(n),
+            sigma_over_rho2: Vec::new(),
+            minus_p_over_rho2: Vec::new(),
             rates: Vec::with_capacity(n),
             wall_contacts: WallContacts::default(),
             flags: Vec::with_capacity(n),
@@ -453,6 +456,7 @@ impl Solver {
             + self.pressure.capacity() * 8
             + self.stress.capacity() * std::mem::size_of::<Stress>()
             + self.sigma_over_rho2.capacity() * 24
+            + self.minus_p_over_rho2.capacity() * 8
             + self.rates.capacity() * std::mem::size_of::<Rates>()
             + self.wall_contacts.heap_bytes()
             + self.flags.capacity()
@@ -746,11 +750,21 @@ impl Solver {
         self.particles.rho.copy_from_slice(&self.scratch_real);
     }
 
-    /// σ/ρ² with σ = −P I + τ (Eq. 10), from the current pressure and density.
+    /// σ/ρ² with σ = −P I + τ (Eq. 10), from the current pressure and density; for an
+    /// inviscid material, whose σ is −P I, the one number −P/ρ².
     fn update_stress_over_rho2(&mut self) {
         let n = self.particles.len();
-        self.sigma_over_rho2.resize(n, [0.0; 3]);
         let (stress, pressure, rho) = (&self.stress, &self.pressure, &self.particles.rho);
+        if self.rheology.is_inviscid() {
+            self.minus_p_over_rho2.resize(n, 0.0);
+            self.minus_p_over_rho2
+                .par_iter_mut()
+                .with_min_len(MIN_CHUNK)
+                .enumerate()
+                .for_each(|(i, s)| *s = -pressure[i] / (rho[i] * rho[i]));
+            return;
+        }
+        self.sigma_over_rho2.resize(n, [0.0; 3]);
         self.sigma_over_rho2
             .par_iter_mut()
             .with_min_len(MIN_CHUNK)
@@ -764,12 +778,21 @@ impl Solver {
 
     /// Pass 2: du/dt (Eq. 4 with Eq. 10 and Eqs. 7–8), gravity and the wall force.
     fn pass_momentum(&mut self) {
-        let (kernel, cells, particles, pressure, sig) = (
+        if self.rheology.is_inviscid() {
+            self.pass_momentum_impl::<false>();
+        } else {
+            self.pass_momentum_impl::<true>();
+        }
+    }
+
+    fn pass_momentum_impl<const VISCOUS: bool>(&mut self) {
+        let (kernel, cells, particles, pressure, sig, iso) = (
             &self.kernel,
             &self.cells,
             &self.particles,
             &self.pressure,
             &self.sigma_over_rho2,
+            &self.minus_p_over_rho2,
         );
         let (wall_model, gravity) = (&self.wall_model, self.gravity);
         let contacts = &self.wall_contacts;
@@ -784,27 +807,35 @@ impl Solver {
             .enumerate()
             .for_each(|(i, out)| {
                 let (ui, rhoi, mi) = (particles.u[i], particles.rho[i], particles.m[i]);
-                let si = sig[i];
+                let (si, isoi) = if VISCOUS {
+                    (sig[i], 0.0)
+                } else {
+                    ([0.0; 3], iso[i])
+                };
                 let mut acc = Vec2::zeros();
                 cells.for_each_neighbour(i, &particles.x, r2max, |j, r, r2| {
                     let gw = r * kernel.grad_factor(r2.sqrt());
                     let mj = particles.m[j];
-                    // Eq. 4: Σᵦ mᵦ (σₐ/ρₐ² + σᵦ/ρᵦ² − Πₐᵦ I)·∇ₐWₐᵦ
-                    let sj = sig[j];
-                    let mut sxx = si[0] + sj[0];
-                    let sxz = si[1] + sj[1];
-                    let mut szz = si[2] + sj[2];
                     let vr = (ui - particles.u[j]).dot(&r);
-                    if vr < 0.0 {
-                        // Eqs. 7–8
+                    // Eqs. 7–8
+                    let pi = if vr < 0.0 {
                         let mu = h * vr / (r2 + eta2);
                         let rho_bar = (mi * rhoi + mj * particles.rho[j]) / (mi + mj);
-                        let pi = (-av.alpha * c * mu + av.beta * mu * mu) / rho_bar;
-                        sxx -= pi;
-                        szz -= pi;
+                        (-av.alpha * c * mu + av.beta * mu * mu) / rho_bar
+                    } else {
+                        0.0
+                    };
+                    // Eq. 4: Σᵦ mᵦ (σₐ/ρₐ² + σᵦ/ρᵦ² − Πₐᵦ I)·∇ₐWₐᵦ
+                    if VISCOUS {
+                        let sj = sig[j];
+                        let sxx = si[0] + sj[0] - pi;
+                        let sxz = si[1] + sj[1];
+                        let szz = si[2] + sj[2] - pi;
+                        acc.x += mj * (sxx * gw.x + sxz * gw.y);
+                        acc.y += mj * (sxz * gw.x + szz * gw.y);
+                    } else {
+                        acc += gw * (mj * (isoi + iso[j] - pi));
                     }
-                    acc.x += mj * (sxx * gw.x + sxz * gw.y);
-                    acc.y += mj * (sxz * gw.x + szz * gw.y);
                 });
                 let wall_acc = wall_model.acceleration(contacts.get(i), ui, pressure[i], rhoi, mi);
                 out.wall_acc = wall_acc;
@@ -1017,6 +1048,7 @@ impl Solver {
             retain(&mut self.pressure, &keep);
             retain(&mut self.stress, &keep);
             retain(&mut self.sigma_over_rho2, &keep);
+            retain(&mut self.minus_p_over_rho2, &keep);
             retain(&mut self.rates, &keep);
         }
         Ok(())
