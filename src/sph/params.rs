@@ -129,8 +129,11 @@ pub enum WallForce {
     /// The compatibility condition of Eq. 17 applied to the particles the wall cuts away: the
     /// particle lattice is continued behind each wall segment by rows of virtual particles
     /// (spacing Δx, at depths ½Δx, 1½Δx, … while within 2h), with the particle's own
-    /// density, the wall's velocity (zero), and its pressure extrapolated from the particle's own momentum balance,
-    /// Pᵦ = Pₐ + ρₐ (g − aₐ)·(xᵦ − xₐ) (hydrostatic at rest, after Adami, Hu & Adams 2012). Each row enters the
+    /// density, the wall's velocity (zero), and its pressure extrapolated hydrostatically,
+    /// Pᵦ = Pₐ + ρₐ g·(xᵦ − xₐ) (after Adami, Hu & Adams 2012, less their −aₐ term, which
+    /// would feed the particle's own acceleration back into its wall force; along a wall the
+    /// increment is scaled down where the particle carries less than the top layer's
+    /// pressure, and below zero pressure the rows pull as real neighbours do). Each row enters the
     /// momentum (Eq. 4) and continuity (Eq. 5) sums in closed form, integrated along the
     /// segment, so a particle feels exactly what the missing neighbours would have supplied
     /// for a lattice-aligned state: every particle within 2h is held, not only the first
