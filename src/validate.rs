@@ -243,6 +243,28 @@ impl Validator {
         })
     }
 
+    /// With more than one resolution, the check that the error (`(Δx, |error|)`, coarsest
+    /// first) falls strictly as Δx falls.
+    fn check_falls_with_dx(&mut self, case: &str, quantity: &str, errors: &[(Real, Real)]) {
+        if errors.len() < 2 {
+            return;
+        }
+        self.checks.push(Check {
+            case: case.into(),
+            quantity: quantity.into(),
+            reference: "convergence".into(),
+            result: errors
+                .iter()
+                .map(|(dx, e)| format!("{:.2} % at Δx = {} mm", 100.0 * e, 1000.0 * dx))
+                .collect::<Vec<_>>()
+                .join(", "),
+            difference: String::new(),
+            band: "strictly decreasing".into(),
+            pass: Some(errors.windows(2).all(|w| w[1].1 < w[0].1)),
+            options: String::new(),
+        });
+    }
+
     fn figure(&mut self, stem: &str, caption: &str, chart: &Chart) -> Result<(), ValidateError> {
         let plots = self.dir.join("plots");
         std::fs::create_dir_all(&plots).map_err(OutputError::at(&plots))?;
@@ -287,50 +309,23 @@ impl Validator {
         let mut errors = Vec::new();
         for &n in resolutions {
             let dx = h / n as Real;
-            // A strip 20 spacings long, whole spacings so the lattice joins across the ends.
-            // No artificial viscosity: the μ(I) stress dissipates, and Monaghan's term adds a
-            // shear stress of about α c h ρ γ̇/8, of the order of μ(I) P near the free surface
-            // where P → 0 (measured at h/10 from rest, steady at 12 s: RMS 7.7 % with the
-            // paper's α = 0.01, 5.0 % with α = 0).
-            let length = 20.0 * dx;
-            let toml = format!(
-                r#"title = "Bagnold profile, mu(I) on 25 degrees, h/{n}"
-[terrain]
-points = [[0.0, 0.0], [{length}, 0.0]]
-[periodic]
-slope = {theta_deg}
-[material]
-density = {rho}
-rheology = {{ kind = "mu_i" }}
-[bed]
-friction = {{ kind = "no_slip" }}
-[numerics]
-dx = {dx}
-sound_speed = 15.0
-gradient_correction = true
-artificial_viscosity = {{ alpha = 0.0 }}
-[[release]]
-s_start = 0.0
-s_end = {length}
-thickness = {h}
-[end]
-time = 4.0
-[output]
-interval = 0.1
-snapshot_every = 0
-"#
-            );
             // At h/10 the flow starts from rest and runs 12 s: steady from about 8 s (measured).
             // The finer strips start from Bagnold's profile and run 4 s, to keep the full set
             // within an hour; at h/10 that start gave 10.4 % after 4 s (a transient from the
             // pinned first layer, not yet relaxed) against 5.0 % steady from rest, so the
             // finer rows may still carry some of that transient.
             let from_rest = n <= 10;
-            let toml = if from_rest {
-                toml.replace("time = 4.0", "time = 12.0")
-            } else {
-                toml
-            };
+            let toml = PeriodicStrip {
+                title: &format!("Bagnold profile, mu(I) on 25 degrees, h/{n}"),
+                slope_deg: theta_deg,
+                rho,
+                rheology: r#"{ kind = "mu_i" }"#,
+                dx,
+                h,
+                time: if from_rest { 12.0 } else { 4.0 },
+                interval: 0.1,
+            }
+            .toml();
             let ran = self.run_from(&format!("bagnold_h{n}"), &toml, |solver| {
                 if from_rest {
                     return;
@@ -340,19 +335,7 @@ snapshot_every = 0
                     p.u[i] = crate::math::Vec2::new(exact(p.x[i].y.clamp(0.0, h)), 0.0);
                 }
             })?;
-            // Layer means of the final state, one spacing thick.
-            let mut sums = vec![(0.0, 0usize); n as usize + 2];
-            for &(_, z, u) in &ran.solver_particles {
-                let k = ((z / dx) as usize).min(sums.len() - 1);
-                sums[k].0 += u;
-                sums[k].1 += 1;
-            }
-            let layers: Vec<(Real, Real)> = sums
-                .iter()
-                .enumerate()
-                .filter(|(_, s)| s.1 > 0)
-                .map(|(k, s)| ((k as Real + 0.5) * dx, s.0 / s.1 as Real))
-                .collect();
+            let layers = layer_means(&ran.solver_particles, dx, n);
             let rms = (layers
                 .iter()
                 .map(|(z, u)| (u - exact(*z)).powi(2))
@@ -380,23 +363,7 @@ snapshot_every = 0
                 ),
             });
         }
-        if errors.len() > 1 {
-            let falls = errors.windows(2).all(|w| w[1].1 < w[0].1);
-            self.checks.push(Check {
-                case: "bagnold".into(),
-                quantity: "the error falls as Δx falls".into(),
-                reference: "convergence".into(),
-                result: errors
-                    .iter()
-                    .map(|(dx, e)| format!("{:.2} % at Δx = {} mm", 100.0 * e, 1000.0 * dx))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                difference: String::new(),
-                band: "strictly decreasing".into(),
-                pass: Some(falls),
-                options: String::new(),
-            });
-        }
+        self.check_falls_with_dx("bagnold", "the error falls as Δx falls", &errors);
         self.figure(
             "bagnold_profile",
             "Bagnold's profile against talus at each resolution",
@@ -455,35 +422,17 @@ snapshot_every = 0
             for &n in resolutions {
                 let dx = h / n as Real;
                 let length = 20.0 * dx;
-                // No artificial viscosity: its shear stress α c h ρ γ̇/8 would be 7 % of ζ¹_max.
-                let toml = format!(
-                    r#"title = "The paper's model on 20 degrees, {label}, h/{n}"
-[terrain]
-points = [[0.0, 0.0], [{length}, 0.0]]
-[periodic]
-slope = {theta_deg}
-[material]
-density = {rho}
-rheology = {{ kind = "mohr_coulomb"{extra} }}
-[bed]
-friction = {{ kind = "no_slip" }}
-[numerics]
-dx = {dx}
-sound_speed = 15.0
-gradient_correction = true
-artificial_viscosity = {{ alpha = 0.0 }}
-[[release]]
-s_start = 0.0
-s_end = {length}
-thickness = {h}
-[end]
-time = {time}
-[output]
-interval = {interval}
-snapshot_every = 0
-"#,
-                    interval = time / 10.0
-                );
+                let toml = PeriodicStrip {
+                    title: &format!("The paper's model on 20 degrees, {label}, h/{n}"),
+                    slope_deg: theta_deg,
+                    rho,
+                    rheology: &format!(r#"{{ kind = "mohr_coulomb"{extra} }}"#),
+                    dx,
+                    h,
+                    time,
+                    interval: time / 10.0,
+                }
+                .toml();
                 let ran = self.run(&format!("paper_film_{k}_h{n}"), &toml)?;
                 // q = Σ m u / L, each particle's mass ρ Δx² per metre of width.
                 let q =
@@ -492,18 +441,11 @@ snapshot_every = 0
                 let h_q = (3.0 * zeta * q / (rho * rho * g * sin_theta)).cbrt();
                 let rel = (h_q - h) / h;
                 errors.push((dx, rel.abs()));
-                let mut sums = vec![(0.0, 0usize); n as usize + 2];
-                for &(_, z, u) in &ran.solver_particles {
-                    let j = ((z / dx) as usize).min(sums.len() - 1);
-                    sums[j].0 += u;
-                    sums[j].1 += 1;
-                }
                 chart.series.push(Series::line(
                     format!("talus, Δx = h/{n}"),
-                    sums.iter()
-                        .enumerate()
-                        .filter(|(_, s)| s.1 > 0)
-                        .map(|(j, s)| (s.0 / s.1 as Real / u_s, (j as Real + 0.5) * dx / h))
+                    layer_means(&ran.solver_particles, dx, n)
+                        .iter()
+                        .map(|(z, u)| (u / u_s, z / h))
                         .collect(),
                 ));
                 // The no-slip bed holds the first particle layer, at Δx/2, at rest: the film
@@ -528,23 +470,11 @@ snapshot_every = 0
                     ),
                 });
             }
-            if errors.len() > 1 {
-                let falls = errors.windows(2).all(|w| w[1].1 < w[0].1);
-                self.checks.push(Check {
-                    case: "paper_film".into(),
-                    quantity: format!("the depth error falls as Δx falls, {label}"),
-                    reference: "convergence".into(),
-                    result: errors
-                        .iter()
-                        .map(|(dx, e)| format!("{:.2} % at Δx = {} mm", 100.0 * e, 1000.0 * dx))
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                    difference: String::new(),
-                    band: "strictly decreasing".into(),
-                    pass: Some(falls),
-                    options: String::new(),
-                });
-            }
+            self.check_falls_with_dx(
+                "paper_film",
+                &format!("the depth error falls as Δx falls, {label}"),
+                &errors,
+            );
             self.figure(
                 &format!("paper_film_{k}"),
                 &format!("The paper's model on 20° ({label}) against its closed form"),
@@ -945,4 +875,87 @@ fn station_depth(ran: &Ran, dx: Real) -> Result<Real, ValidateError> {
         .filter(|(_, n)| **n >= 0.1 * full)
         .map(|(e, _)| e + 0.5 * dx)
         .fold(0.0, Real::max))
+}
+
+/// A periodic strip 20 spacings long (whole spacings, so the lattice joins across the ends)
+/// with a layer released at rest on a no-slip bed. No artificial viscosity: the rheology
+/// dissipates, and Monaghan's term adds a shear stress of about α c h ρ γ̇/8, of the order of
+/// μ(I) P near the free surface where P → 0 (Bagnold at h/10 from rest, steady at 12 s: RMS
+/// 7.7 % with the paper's α = 0.01, 5.0 % with α = 0), and 7 % of the paper's ζ¹_max.
+struct PeriodicStrip<'a> {
+    title: &'a str,
+    /// Slope (degrees).
+    slope_deg: Real,
+    /// Density ρ₀ (kg/m³).
+    rho: Real,
+    /// The `material.rheology` table, inline.
+    rheology: &'a str,
+    /// Particle spacing (m).
+    dx: Real,
+    /// Layer depth (m).
+    h: Real,
+    /// End time (s).
+    time: Real,
+    /// Output interval (s).
+    interval: Real,
+}
+
+impl PeriodicStrip<'_> {
+    fn toml(&self) -> String {
+        let Self {
+            title,
+            slope_deg,
+            rho,
+            rheology,
+            dx,
+            h,
+            time,
+            interval,
+        } = self;
+        let length = 20.0 * dx;
+        format!(
+            r#"title = "{title}"
+[terrain]
+points = [[0.0, 0.0], [{length}, 0.0]]
+[periodic]
+slope = {slope_deg}
+[material]
+density = {rho}
+rheology = {rheology}
+[bed]
+friction = {{ kind = "no_slip" }}
+[numerics]
+dx = {dx}
+sound_speed = 15.0
+gradient_correction = true
+artificial_viscosity = {{ alpha = 0.0 }}
+[[release]]
+s_start = 0.0
+s_end = {length}
+thickness = {h}
+[end]
+time = {time:?}
+[output]
+interval = {interval}
+snapshot_every = 0
+"#
+        )
+    }
+}
+
+/// Mean along-bed velocity of the final particles `(x, z, u)` in layers one spacing `dx`
+/// thick, for a layer `n` spacings deep: `(z at the layer's centre, mean u)`, empty layers left
+/// out.
+fn layer_means(particles: &[(Real, Real, Real)], dx: Real, n: u32) -> Vec<(Real, Real)> {
+    let mut sums = vec![(0.0, 0usize); n as usize + 2];
+    for &(_, z, u) in particles {
+        let k = ((z / dx).max(0.0) as usize).min(sums.len() - 1);
+        sums[k].0 += u;
+        sums[k].1 += 1;
+    }
+    sums.iter()
+        .enumerate()
+        .filter(|(_, s)| s.1 > 0)
+        .map(|(k, s)| ((k as Real + 0.5) * dx, s.0 / s.1 as Real))
+        .collect()
 }

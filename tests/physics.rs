@@ -109,28 +109,20 @@ fn hydrostatic_column_stays_at_rest_with_hydrostatic_pressure() {
     assert!(checked > 500, "{checked} particles checked");
 }
 
-/// The dam-break column held in a closed box, with tension and without the density filter:
-/// nothing but the equations and the walls keeps it at rest.
-const TENSION_BOX: &str = r#"
-[terrain]
-points = [[0.0, 0.0], [0.1, 0.0]]
-upstream_wall = 0.4
-downstream_wall = 0.4
-[material]
-density = 1000.0
-rheology = { kind = "newtonian" }
-[numerics]
-dx = 0.005
-sound_speed = 20.0
-tension = true
-density_filter_interval = 0
-[[release]]
-s_start = 0.0
-s_end = 0.1
-thickness = 0.2
-[end]
-time = 0.8
-"#;
+/// The dam-break column held in a closed box (the tank ends at the column's face), with
+/// tension and without the density filter: nothing but the equations and the walls keeps it
+/// at rest.
+fn tension_box() -> String {
+    let text = talus::validate::DAM_BREAK
+        .replace("[[0.0, 0.0], [1.0, 0.0]]", "[[0.0, 0.0], [0.1, 0.0]]")
+        .replace(
+            "tension = true",
+            "tension = true\ndensity_filter_interval = 0",
+        )
+        .replace("time = 0.25", "time = 0.8");
+    assert!(text.contains("[0.1, 0.0]]") && text.contains("density_filter_interval = 0"));
+    text
+}
 
 #[test]
 fn water_with_tension_stays_at_rest_in_a_box_without_the_density_filter() {
@@ -138,7 +130,7 @@ fn water_with_tension_stays_at_rest_in_a_box_without_the_density_filter() {
     // force must then use the particle's own (negative) pressure, as its mirror particles do:
     // pushing with a positive floor pressure there does work the density equation never
     // books, and this column blew up in 0.11 s (speeds of 3 m/s) before that was so.
-    let mut scene = common::scene(TENSION_BOX);
+    let mut scene = common::scene(&tension_box());
     let mut records = Vec::new();
     advance(&mut scene.solver, 0.8, 0.01, &mut records);
     let (g, h): (f64, f64) = (9.81, 0.2);
