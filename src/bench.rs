@@ -3,9 +3,10 @@
 //!
 //! For each case: the scene is built, run for `flow_time` simulated seconds (0: not at all)
 //! so that the timed steps are those of a flow under way, a few steps more settle the time
-//! step and the memory, then `repeats` timed batches of `steps` steps; the figures are medians over the
-//! batches. Reported: particle-steps per second, wall seconds per simulated second (wall time
-//! of a step over its Δt), and bytes per particle (the solver's heap over its particles).
+//! step and the memory, then `repeats` timed batches of `steps` steps; the figures are
+//! medians over the batches. Reported: particle-steps per second, wall seconds per simulated
+//! second (wall time of a step over its Δt), and bytes per particle (the solver's heap over
+//! its particles).
 
 use std::time::Instant;
 

@@ -421,8 +421,7 @@ impl Validator {
             let mut errors = Vec::new();
             for &n in resolutions {
                 let dx = h / n as Real;
-                let length = 20.0 * dx;
-                let toml = PeriodicStrip {
+                let strip = PeriodicStrip {
                     title: &format!("The paper's model on 20 degrees, {label}, h/{n}"),
                     slope_deg: theta_deg,
                     rho,
@@ -431,12 +430,11 @@ impl Validator {
                     h,
                     time,
                     interval: time / 10.0,
-                }
-                .toml();
-                let ran = self.run(&format!("paper_film_{k}_h{n}"), &toml)?;
+                };
+                let ran = self.run(&format!("paper_film_{k}_h{n}"), &strip.toml())?;
                 // q = Σ m u / L, each particle's mass ρ Δx² per metre of width.
-                let q =
-                    rho * dx * dx * ran.solver_particles.iter().map(|p| p.2).sum::<Real>() / length;
+                let q = rho * dx * dx * ran.solver_particles.iter().map(|p| p.2).sum::<Real>()
+                    / strip.length();
                 let q_exact = rho * rho * g * sin_theta * h.powi(3) / (3.0 * zeta);
                 let h_q = (3.0 * zeta * q / (rho * rho * g * sin_theta)).cbrt();
                 let rel = (h_q - h) / h;
@@ -901,6 +899,11 @@ struct PeriodicStrip<'a> {
 }
 
 impl PeriodicStrip<'_> {
+    /// Length of the strip (m).
+    fn length(&self) -> Real {
+        20.0 * self.dx
+    }
+
     fn toml(&self) -> String {
         let Self {
             title,
@@ -912,7 +915,7 @@ impl PeriodicStrip<'_> {
             time,
             interval,
         } = self;
-        let length = 20.0 * dx;
+        let length = self.length();
         format!(
             r#"title = "{title}"
 [terrain]

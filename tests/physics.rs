@@ -118,8 +118,7 @@ fn tension_box() -> String {
         .replace(
             "tension = true",
             "tension = true\ndensity_filter_interval = 0",
-        )
-        .replace("time = 0.25", "time = 0.8");
+        );
     assert!(text.contains("[0.1, 0.0]]") && text.contains("density_filter_interval = 0"));
     text
 }
@@ -159,10 +158,11 @@ fn dam_break_front_does_not_depend_on_the_speed_of_sound() {
     let fronts = |c: &str| {
         let text =
             talus::validate::DAM_BREAK.replace("sound_speed = 20.0", &format!("sound_speed = {c}"));
+        assert!(text.contains(&format!("sound_speed = {c}\n")));
         let mut scene = common::scene(&text);
         let mut records = Vec::new();
         let mut out = Vec::new();
-        for t_star in [1.997, 3.345] {
+        for t_star in [MARTIN_MOYCE[2].0, MARTIN_MOYCE[4].0] {
             advance(&mut scene.solver, t_star / t_scale, 1e9, &mut records);
             out.push(records.last().unwrap().front);
         }

@@ -393,7 +393,8 @@ impl Solver {
     pub fn rates(&self) -> &[Rates] {
         &self.rates
     }
-    /// The wall geometry around each particle, as found at the last step.
+    /// The wall geometry around each particle, as found at the start of the last step (before
+    /// the particles that left the domain at its end were removed).
     pub fn wall_contacts(&self) -> &WallContacts {
         &self.wall_contacts
     }
@@ -604,8 +605,8 @@ impl Solver {
             });
     }
 
-    /// Pass 1: dρ/dt (Eq. 5, walls included), neighbour counts, wall geometry and, unless the
-    /// material is inviscid, ε̇ → ζ → τ.
+    /// Pass 1: dρ/dt (Eq. 5, walls included, from the contacts found just before), neighbour
+    /// counts and, unless the material is inviscid, ε̇ → ζ → τ.
     fn pass_density_and_stress(&mut self) {
         if self.rheology.is_inviscid() {
             self.pass_density_and_stress_impl::<false>();
