@@ -69,6 +69,20 @@ fn started(text: &str, threads: usize) -> (rayon::ThreadPool, Scene) {
     (pool, scene)
 }
 
+/// The dam break of `DAM_BREAK` once its flow is under way: at t = 0.1 s (T = t√(g/a) ≈ 0.44,
+/// the front at about 1.2 a), with particles out of their lattice. The initial lattice
+/// flatters a pass: whether a candidate is a neighbour, and nearer than h, is the same
+/// pattern for every particle there, and a coin toss in a flow.
+fn flowing_dam_break(threads: usize) -> (rayon::ThreadPool, Scene) {
+    let (pool, mut scene) = started(DAM_BREAK, threads);
+    pool.install(|| {
+        while scene.solver.time() < 0.1 {
+            scene.solver.step(1.0).unwrap();
+        }
+    });
+    (pool, scene)
+}
+
 fn bench_steps(c: &mut Criterion) {
     for (name, text) in [("dam_break", DAM_BREAK), ("granular", GRANULAR)] {
         for threads in [1, 2] {
@@ -85,21 +99,22 @@ fn bench_steps(c: &mut Criterion) {
     }
 }
 
+const STAGES: [(&str, Stage); 5] = [
+    ("neighbour_list", Stage::Neighbours),
+    ("walls", Stage::Walls),
+    ("velocity_gradient_pass", Stage::VelocityGradient),
+    ("force_pass", Stage::Forces),
+    ("integration", Stage::Integration),
+];
+
 fn bench_stages(c: &mut Criterion) {
-    let stages = [
-        ("neighbour_list", Stage::Neighbours),
-        ("walls", Stage::Walls),
-        ("velocity_gradient_pass", Stage::VelocityGradient),
-        ("force_pass", Stage::Forces),
-        ("integration", Stage::Integration),
-    ];
     for (name, text) in [("dam_break", DAM_BREAK), ("granular", GRANULAR)] {
         let (pool, mut scene) = started(text, 2);
         let n = scene.solver.particles().len() as u64;
         let mut group = c.benchmark_group(format!("stage/{name}"));
         group.throughput(Throughput::Elements(n));
         group.sample_size(20);
-        for (stage_name, stage) in stages {
+        for (stage_name, stage) in STAGES {
             group.bench_function(format!("{stage_name}_{n}_particles_2_threads"), |b| {
                 b.iter(|| pool.install(|| scene.solver.run_stage(stage)))
             });
@@ -108,5 +123,19 @@ fn bench_stages(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_steps, bench_stages);
+fn bench_stages_flowing(c: &mut Criterion) {
+    let (pool, mut scene) = flowing_dam_break(2);
+    let n = scene.solver.particles().len() as u64;
+    let mut group = c.benchmark_group("stage_flowing/dam_break");
+    group.throughput(Throughput::Elements(n));
+    group.sample_size(20);
+    for (stage_name, stage) in STAGES {
+        group.bench_function(format!("{stage_name}_{n}_particles_2_threads"), |b| {
+            b.iter(|| pool.install(|| scene.solver.run_stage(stage)))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_steps, bench_stages, bench_stages_flowing);
 criterion_main!(benches);

@@ -31,8 +31,19 @@ pub enum ConvergeError {
         option: String,
         message: String,
     },
+    #[error("--before {path}: {message}")]
+    Before { path: PathBuf, message: String },
     #[error(transparent)]
     Output(#[from] OutputError),
+}
+
+/// An earlier study drawn on the same axes: its label and its `convergence.csv`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Before {
+    /// Label of its series, e.g. "before 0d33ebe".
+    pub label: String,
+    /// Its `convergence.csv`.
+    pub csv: PathBuf,
 }
 
 /// One run of the study.
@@ -96,15 +107,36 @@ fn headline(s: &Summary) -> Vec<(String, Real)> {
 /// Runs `scenario` at `spacings` (m, any order; run coarse to fine) for each option (a list
 /// of `key=value` TOML overrides, the first being the scenario as given), writing runs,
 /// `convergence.csv`, `convergence.md` and the chart into `dir`.
+#[allow(clippy::too_many_arguments)]
 pub fn converge(
     scenario_path: &Path,
     spacings: &[Real],
     options: &[String],
     tolerance: Option<Real>,
+    before: &[Before],
     dir: &Path,
     threads: usize,
     progress: &mut dyn FnMut(&str, Real),
 ) -> Result<Convergence, ConvergeError> {
+    // Read the earlier studies first: a bad file stops the study before any run.
+    let mut earlier = Vec::new();
+    for b in before {
+        let err = |message: String| ConvergeError::Before {
+            path: b.csv.clone(),
+            message,
+        };
+        let table = crate::output::report::Table::read(&b.csv)
+            .map_err(|e| err(e.to_string()))?
+            .ok_or_else(|| err("no such file".into()))?;
+        for column in ["option", "wall_time_s"] {
+            if table.column(column).is_none() {
+                return Err(err(format!(
+                    "no `{column}` column: not a talus convergence.csv"
+                )));
+            }
+        }
+        earlier.push((b.label.clone(), table));
+    }
     let text = std::fs::read_to_string(scenario_path).map_err(|e| ConvergeError::Scenario {
         path: scenario_path.to_path_buf(),
         message: e.to_string(),
@@ -199,7 +231,7 @@ pub fn converge(
         methods,
         chosen,
     };
-    write(&c, dir, scenario_path)?;
+    write(&c, &earlier, before, dir, scenario_path)?;
     Ok(c)
 }
 
@@ -299,7 +331,13 @@ fn estimate(
     (errors, how)
 }
 
-fn write(c: &Convergence, dir: &Path, scenario: &Path) -> Result<(), ConvergeError> {
+fn write(
+    c: &Convergence,
+    earlier: &[(String, crate::output::report::Table)],
+    before: &[Before],
+    dir: &Path,
+    scenario: &Path,
+) -> Result<(), ConvergeError> {
     let mut csv = format!(
         "# talus convergence study of {}\n# option: the TOML override of the run (`as given`: the scenario); dx_m: particle spacing (m); particles at the start; steps; particle_steps: sum of particles over steps; wall_time_s: the step loop's wall time (s); peak_solver_bytes: largest heap of the solver's particle data and neighbour structure\n# result columns: runout_s_m (m), max_speed_m_s (m/s), peak_pressure_pa (first structure, Pa), dead_zone_max_length_m (first structure, m); error_<result>: estimated relative discretisation error of that result (see convergence.md for how)\n",
         scenario.display()
@@ -347,6 +385,12 @@ fn write(c: &Convergence, dir: &Path, scenario: &Path) -> Result<(), ConvergeErr
             let _ = writeln!(md, "- {m}");
         }
     }
+    if !before.is_empty() {
+        md.push_str("\nEarlier studies on the same axes (dashed):\n\n");
+        for b in before {
+            let _ = writeln!(md, "- {}: `{}`", b.label, b.csv.display());
+        }
+    }
     md.push_str("\n![error against wall time](convergence.png)\n");
     let path = dir.join("convergence.md");
     std::fs::write(&path, md).map_err(OutputError::at(&path))?;
@@ -368,6 +412,31 @@ fn write(c: &Convergence, dir: &Path, scenario: &Path) -> Result<(), ConvergeErr
                 .collect();
             if pts.len() >= 2 {
                 chart.series.push(Series::line(format!("{o}: {name}"), pts));
+            }
+        }
+    }
+    for (label, table) in earlier {
+        let (Some(k), wall) = (table.column("option"), table.numbers("wall_time_s")) else {
+            continue;
+        };
+        let mut options: Vec<&str> = table.rows.iter().map(|r| r[k].as_str()).collect();
+        options.dedup();
+        for o in options {
+            for name in RESULTS {
+                let errors = table.numbers(&format!("error_{name}"));
+                let pts: Vec<(Real, Real)> = table
+                    .rows
+                    .iter()
+                    .zip(wall.iter().zip(&errors))
+                    .filter(|(r, (_, e))| r[k] == o && **e > 0.0 && e.is_finite())
+                    .map(|(_, (w, e))| (w.max(1e-6).log10(), e.log10()))
+                    .collect();
+                if pts.len() >= 2 {
+                    let o = o.trim_matches('"');
+                    chart
+                        .series
+                        .push(Series::dashed(format!("{label}: {o}: {name}"), pts));
+                }
             }
         }
     }

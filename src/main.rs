@@ -89,6 +89,10 @@ enum Command {
         /// `--compare numerics.gradient_correction=true`.
         #[arg(long)]
         compare: Vec<String>,
+        /// An earlier study to draw on the same axes, dashed: `LABEL=PATH` of its
+        /// convergence.csv (repeatable), e.g. `--before "before 0d33ebe=old/convergence.csv"`.
+        #[arg(long)]
+        before: Vec<String>,
         /// Output directory. Default: runs/<scenario name>-converge.
         #[arg(short, long)]
         out: Option<PathBuf>,
@@ -108,6 +112,22 @@ enum Command {
         /// Worker threads (default: all cores).
         #[arg(long, default_value_t = 0)]
         threads: usize,
+        /// Only this case of the set (repeat for several), e.g. `flume_weirs`.
+        #[arg(long = "case")]
+        cases: Vec<String>,
+        /// Runs of one case at once, sharing the threads (a sweep of small scenes goes
+        /// faster as one-thread runs side by side; results do not change).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Particle spacing of the flume cases (m). Default 0.0025 (Table 1: 0.0015).
+        #[arg(long)]
+        flume_dx: Option<f64>,
+        /// Speed of sound of the flume cases (m/s). Default 30 (Table 1: 20).
+        #[arg(long)]
+        flume_sound_speed: Option<f64>,
+        /// numerics.viscous_step of the flume cases: limit_step (default) or cap_viscosity.
+        #[arg(long)]
+        flume_viscous_step: Option<String>,
     },
     /// Rebuild the plots (PNG and SVG) and `report.html` of a finished run from its files,
     /// without re-running.
@@ -204,9 +224,21 @@ fn main() -> ExitCode {
             levels,
             tolerance,
             compare,
+            before,
             out,
             threads,
         } => {
+            let mut earlier = Vec::new();
+            for b in &before {
+                let Some((label, path)) = b.split_once('=') else {
+                    eprintln!("error: --before {b:?}: expected LABEL=PATH of a convergence.csv");
+                    return ExitCode::from(2);
+                };
+                earlier.push(talus::converge::Before {
+                    label: label.to_string(),
+                    csv: PathBuf::from(path),
+                });
+            }
             let spacings = match dx {
                 Some(v) => v,
                 None => match talus::scenario::Scenario::load(&scenario) {
@@ -236,6 +268,7 @@ fn main() -> ExitCode {
                 &spacings,
                 &compare,
                 tolerance.map(|t| t / 100.0),
+                &earlier,
                 &dir,
                 threads,
                 &mut progress,
@@ -285,12 +318,50 @@ fn main() -> ExitCode {
             quick,
             out,
             threads,
+            cases,
+            jobs,
+            flume_dx,
+            flume_sound_speed,
+            flume_viscous_step,
         } => {
             let dir = out.unwrap_or_else(|| {
                 PathBuf::from("validation").join(if quick { "quick" } else { "full" })
             });
+            let mut flume = talus::validate::FlumeNumerics::default();
+            for (flag, value) in [
+                ("--flume-dx", flume_dx),
+                ("--flume-sound-speed", flume_sound_speed),
+            ] {
+                if let Some(v) = value
+                    && !(v > 0.0 && v.is_finite())
+                {
+                    eprintln!("error: {flag} must be a positive number, got {v}");
+                    return ExitCode::from(2);
+                }
+            }
+            flume.dx = flume_dx.unwrap_or(flume.dx);
+            flume.sound_speed = flume_sound_speed.unwrap_or(flume.sound_speed);
+            if let Some(key) = flume_viscous_step {
+                flume.viscous_step = match key.as_str() {
+                    "limit_step" => talus::sph::params::ViscousStep::LimitStep,
+                    "cap_viscosity" => talus::sph::params::ViscousStep::CapViscosity,
+                    other => {
+                        eprintln!(
+                            "error: --flume-viscous-step must be limit_step or cap_viscosity, got {other:?}"
+                        );
+                        return ExitCode::from(2);
+                    }
+                };
+            }
+            let options = talus::validate::ValidateOptions {
+                full: !quick,
+                cases,
+                threads,
+                jobs,
+                flume,
+            };
             let mut progress = |case: &str| eprintln!("  case {case} …");
-            match talus::validate::validate(&dir, !quick, threads, &mut progress) {
+            match talus::validate::validate(&dir, &options, &mut progress) {
                 Ok(v) => {
                     for c in &v.checks {
                         let mark = match c.pass {
@@ -498,6 +569,12 @@ fn run(
             s.particles.outflow_downstream + s.particles.outflow_upstream,
             s.particles.escaped
         );
+        if let Some(zeta) = s.guards.viscosity_cap_last_pa_s {
+            eprintln!(
+                "  viscous_step = cap_viscosity: apparent viscosity lowered in {} particle-steps, to {:.3} Pa·s (at ρ₀) in the last step",
+                s.guards.viscosity_capped_particle_steps, zeta
+            );
+        }
         eprintln!("  results in {}", out_dir.display());
     }
     if !no_report {

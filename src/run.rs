@@ -286,6 +286,10 @@ fn run_in_pool(
         guards: Guards {
             wall_guard: last.wall_guard,
             escaped: counts.escaped,
+            viscosity_capped_particle_steps: counts.viscosity_capped,
+            viscosity_cap_last_pa_s: Some(solver.viscosity_cap_last())
+                .filter(|nu| nu.is_finite())
+                .map(|nu| nu * scenario.material.density),
         },
         derived,
         run: RunInfo {

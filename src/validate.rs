@@ -16,6 +16,7 @@ use crate::output::OutputError;
 use crate::output::plot::{Chart, Series};
 use crate::run::{RunOptions, run_scene};
 use crate::scenario::{Scenario, Scene};
+use crate::sph::params::ViscousStep;
 use crate::sph::rheology::MuI;
 
 /// Martin & Moyce (1952), column of width a and height 2a: (T, Z) with T = t √(2g/a),
@@ -107,6 +108,12 @@ pub struct Check {
 pub enum ValidateError {
     #[error("validation case {case}: {message}")]
     Case { case: String, message: String },
+    #[error("no validation case {case:?} in the {set} set; its cases are: {known}")]
+    UnknownCase {
+        case: String,
+        set: &'static str,
+        known: String,
+    },
     #[error(transparent)]
     Output(#[from] OutputError),
 }
@@ -127,22 +134,109 @@ impl Validation {
     }
 }
 
-/// Runs the quick set, or with `full` every case, into `dir`, with `threads` workers
-/// (0: all cores). `progress` hears each case's name as it starts.
+/// The numerics of the flume cases (`flume_slopes`, `flume_weirs`, `flume_options`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlumeNumerics {
+    /// Particle spacing Δx (m). Default 2.5e-3: coarser than Table 1's 1.5e-3 so that the
+    /// whole set runs in well under an hour on two cores.
+    pub dx: Real,
+    /// Speed of sound c (m/s). Default 30 (Table 1: 20; the stream here is faster than the
+    /// paper's, up to 2.8 m/s).
+    pub sound_speed: Real,
+    /// How a step meets the viscous limit. Default `limit_step`.
+    pub viscous_step: ViscousStep,
+}
+
+impl Default for FlumeNumerics {
+    fn default() -> Self {
+        Self {
+            dx: 0.0025,
+            sound_speed: 30.0,
+            viscous_step: ViscousStep::LimitStep,
+        }
+    }
+}
+
+impl FlumeNumerics {
+    fn describe(&self) -> String {
+        format!(
+            "Δx = {} mm, c = {} m/s, viscous step {}",
+            1000.0 * self.dx,
+            self.sound_speed,
+            viscous_step_key(self.viscous_step)
+        )
+    }
+}
+
+/// The scenario spelling of a [`ViscousStep`].
+pub fn viscous_step_key(v: ViscousStep) -> &'static str {
+    match v {
+        ViscousStep::LimitStep => "limit_step",
+        ViscousStep::CapViscosity => "cap_viscosity",
+    }
+}
+
+/// What `talus validate` runs, and how.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ValidateOptions {
+    /// Every case (true) or the quick set.
+    pub full: bool,
+    /// Only these cases of the set (empty: all of them).
+    pub cases: Vec<String>,
+    /// Worker threads in all (0: all cores).
+    pub threads: usize,
+    /// Runs of one case carried out at once, sharing the threads (0 or 1: one at a time).
+    /// A small scene uses one thread poorly, so two one-thread runs get through a sweep
+    /// faster than two two-thread runs one after the other; each run's results are the
+    /// same either way.
+    pub jobs: usize,
+    /// Numerics of the flume cases.
+    pub flume: FlumeNumerics,
+}
+
+impl ValidateOptions {
+    /// The command line that makes this report in `dir`.
+    pub fn command_line(&self, dir: &Path) -> String {
+        let mut c = String::from("talus validate");
+        if !self.full {
+            c += " --quick";
+        }
+        for case in &self.cases {
+            c += &format!(" --case {case}");
+        }
+        let (f, d) = (self.flume, FlumeNumerics::default());
+        if f.dx != d.dx {
+            c += &format!(" --flume-dx {}", f.dx);
+        }
+        if f.sound_speed != d.sound_speed {
+            c += &format!(" --flume-sound-speed {}", f.sound_speed);
+        }
+        if f.viscous_step != d.viscous_step {
+            c += &format!(" --flume-viscous-step {}", viscous_step_key(f.viscous_step));
+        }
+        if self.jobs > 1 {
+            c += &format!(" --jobs {}", self.jobs);
+        }
+        c + &format!(" -o {}", dir.display())
+    }
+}
+
+/// Runs the cases `options` names into `dir`. `progress` hears each case's name as it starts.
 pub fn validate(
     dir: &Path,
-    full: bool,
-    threads: usize,
+    options: &ValidateOptions,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Validation, ValidateError> {
-    std::fs::create_dir_all(dir).map_err(OutputError::at(dir))?;
+    let full = options.full;
     let mut v = Validator {
         dir: dir.to_path_buf(),
-        threads,
+        threads: options.threads,
+        jobs: options.jobs.max(1),
+        flume: options.flume,
         checks: Vec::new(),
         figures: Vec::new(),
     };
-    let cases: Vec<(&str, CaseFn)> = if full {
+    let mut cases: Vec<(&str, CaseFn)> = if full {
         vec![
             ("bagnold", |v| v.bagnold(&[10, 20, 40])),
             ("paper_film", |v| v.paper_film(&[10, 20, 40], true)),
@@ -160,6 +254,18 @@ pub fn validate(
             ("stream_on_wall", Validator::stream_on_wall),
         ]
     };
+    if !options.cases.is_empty() {
+        let known: Vec<&str> = cases.iter().map(|(name, _)| *name).collect();
+        if let Some(bad) = options.cases.iter().find(|c| !known.contains(&c.as_str())) {
+            return Err(ValidateError::UnknownCase {
+                case: bad.clone(),
+                set: if full { "full" } else { "quick" },
+                known: known.join(", "),
+            });
+        }
+        cases.retain(|(name, _)| options.cases.iter().any(|c| c == name));
+    }
+    std::fs::create_dir_all(dir).map_err(OutputError::at(dir))?;
     for (name, case) in cases {
         progress(name);
         // A case that cannot run is a failed check, and the others still run.
@@ -176,7 +282,7 @@ pub fn validate(
             });
         }
     }
-    let report = v.write_report(full)?;
+    let report = v.write_report(&options.command_line(dir))?;
     Ok(Validation {
         checks: v.checks,
         report,
@@ -188,6 +294,8 @@ type CaseFn = fn(&mut Validator) -> Result<(), ValidateError>;
 struct Validator {
     dir: PathBuf,
     threads: usize,
+    jobs: usize,
+    flume: FlumeNumerics,
     checks: Vec<Check>,
     figures: Vec<(String, String)>,
 }
@@ -203,7 +311,56 @@ impl Validator {
     /// Runs `toml` as case `name`, writing the scenario and its run directory under
     /// `runs/name`; returns the summary and the final particles (x, z, u·x̂).
     fn run(&self, name: &str, toml: &str) -> Result<Ran, ValidateError> {
-        self.run_from(name, toml, |_| {})
+        self.run_from(name, toml, self.threads, |_| {})
+    }
+
+    /// Runs every `(name, toml)` of `runs` as `run` does, `self.jobs` at a time sharing the
+    /// threads; the results in the order of `runs`. A run that fails does not stop the others.
+    fn run_all(&self, runs: &[(String, String)]) -> Vec<Result<Ran, ValidateError>> {
+        let jobs = self.jobs.min(runs.len()).max(1);
+        if jobs == 1 {
+            return runs
+                .iter()
+                .map(|(name, toml)| self.run(name, toml))
+                .collect();
+        }
+        let total = if self.threads == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            self.threads
+        };
+        let threads = (total / jobs).max(1);
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let results: Vec<std::sync::Mutex<Option<Result<Ran, ValidateError>>>> =
+            runs.iter().map(|_| std::sync::Mutex::new(None)).collect();
+        std::thread::scope(|scope| {
+            for _ in 0..jobs {
+                scope.spawn(|| {
+                    loop {
+                        let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some((name, toml)) = runs.get(k) else {
+                            break;
+                        };
+                        let ran = self.run_from(name, toml, threads, |_| {});
+                        if let Ok(mut slot) = results[k].lock() {
+                            *slot = Some(ran);
+                        }
+                    }
+                });
+            }
+        });
+        results
+            .into_iter()
+            .zip(runs)
+            .map(|(slot, (name, _))| {
+                slot.into_inner().ok().flatten().unwrap_or_else(|| {
+                    Err(ValidateError::Case {
+                        case: name.clone(),
+                        message: "its worker thread stopped before the run ended".into(),
+                    })
+                })
+            })
+            .collect()
     }
 
     /// As `run`, with `init` setting the initial state of the built scene.
@@ -211,6 +368,7 @@ impl Validator {
         &self,
         name: &str,
         toml: &str,
+        threads: usize,
         init: impl FnOnce(&mut crate::sph::Solver),
     ) -> Result<Ran, ValidateError> {
         let err = |message: String| ValidateError::Case {
@@ -228,7 +386,7 @@ impl Validator {
             scene,
             &RunOptions {
                 out_dir: scene_dir.clone(),
-                threads: self.threads,
+                threads,
             },
             &mut |_, _| {},
         )
@@ -326,7 +484,7 @@ impl Validator {
                 interval: 0.1,
             }
             .toml();
-            let ran = self.run_from(&format!("bagnold_h{n}"), &toml, |solver| {
+            let ran = self.run_from(&format!("bagnold_h{n}"), &toml, self.threads, |solver| {
                 if from_rest {
                     return;
                 }
@@ -597,12 +755,17 @@ impl Validator {
 
     /// The flume at several slopes without an obstacle: depth against slope (Fig. 3).
     fn flume_slopes(&mut self) -> Result<(), ValidateError> {
+        let slopes = [29.0, 30.0, 31.0, 32.0, 33.0];
+        let runs: Vec<(String, String)> = slopes
+            .iter()
+            .map(|&slope| {
+                let toml = flume(slope, None, FlumeModel::MohrCoulombCoulombBed, &self.flume);
+                (format!("flume_slope_{slope}"), toml)
+            })
+            .collect();
         let mut depth = Vec::new();
-        for slope in [29.0, 30.0, 31.0, 32.0, 33.0] {
-            let toml = flume(slope, None, FlumeModel::MohrCoulombCoulombBed);
-            let ran = self.run(&format!("flume_slope_{slope}"), &toml)?;
-            let d = station_depth(&ran, FLUME_DX)?;
-            depth.push((slope, d));
+        for (slope, ran) in slopes.into_iter().zip(self.run_all(&runs)) {
+            depth.push((slope, station_depth(&ran?, self.flume.dx)?));
         }
         let falls = depth.windows(2).all(|w| w[1].1 <= w[0].1);
         self.checks.push(Check {
@@ -618,7 +781,11 @@ impl Validator {
             difference: String::new(),
             band: "depth falls with slope".into(),
             pass: Some(falls),
-            options: FlumeModel::MohrCoulombCoulombBed.describe(),
+            options: format!(
+                "{}; {}",
+                FlumeModel::MohrCoulombCoulombBed.describe(),
+                self.flume.describe()
+            ),
         });
         let mut chart = Chart::new("Flume: flow depth against slope", "slope (°)", "depth (m)");
         chart.series.push(Series::line("talus", depth));
@@ -631,11 +798,22 @@ impl Validator {
 
     /// The flume at 30° with weirs of several heights: dead-zone length against h_obs (Fig. 5).
     fn flume_weirs(&mut self) -> Result<(), ValidateError> {
+        let heights = [0.005, 0.01, 0.015, 0.02, 0.03];
+        let runs: Vec<(String, String)> = heights
+            .iter()
+            .map(|&h_obs| {
+                let toml = flume(
+                    30.0,
+                    Some(h_obs),
+                    FlumeModel::MohrCoulombCoulombBed,
+                    &self.flume,
+                );
+                (format!("flume_weir_{}mm", 1000.0 * h_obs), toml)
+            })
+            .collect();
         let mut lengths = Vec::new();
-        for h_obs in [0.005, 0.01, 0.015, 0.02, 0.03] {
-            let toml = flume(30.0, Some(h_obs), FlumeModel::MohrCoulombCoulombBed);
-            let ran = self.run(&format!("flume_weir_{}mm", 1000.0 * h_obs), &toml)?;
-            let l = ran
+        for (h_obs, ran) in heights.into_iter().zip(self.run_all(&runs)) {
+            let l = ran?
                 .summary
                 .structures
                 .first()
@@ -656,7 +834,11 @@ impl Validator {
             difference: String::new(),
             band: "L grows with h_obs".into(),
             pass: Some(grows),
-            options: FlumeModel::MohrCoulombCoulombBed.describe(),
+            options: format!(
+                "{}; {}",
+                FlumeModel::MohrCoulombCoulombBed.describe(),
+                self.flume.describe()
+            ),
         });
         let mut chart = Chart::new(
             "Flume: dead-zone length against weir height",
@@ -673,20 +855,41 @@ impl Validator {
 
     /// The 1 cm weir at 30° with each model option: k, ρv², dead zone, approach flow.
     fn flume_options(&mut self) -> Result<(), ValidateError> {
-        for model in [
+        let models = [
             FlumeModel::MohrCoulombFrictionless,
             FlumeModel::MohrCoulombCoulombBed,
             FlumeModel::MohrCoulombSideWalls,
             FlumeModel::MuISideWalls,
-        ] {
-            let toml = flume(30.0, Some(0.01), model);
-            let ran = self.run(&format!("flume_option_{}", model.key()), &toml)?;
+        ];
+        let runs: Vec<(String, String)> = models
+            .iter()
+            .map(|&model| {
+                let toml = flume(30.0, Some(0.01), model, &self.flume);
+                (format!("flume_option_{}", model.key()), toml)
+            })
+            .collect();
+        for (model, ran) in models.into_iter().zip(self.run_all(&runs)) {
+            let ran = ran?;
             let a = ran
                 .summary
                 .structures
                 .first()
                 .and_then(|s| s.assessment.clone());
-            let Some(a) = a else { continue };
+            let options = format!("{}; {}", model.describe(), self.flume.describe());
+            let Some(a) = a else {
+                // No loaded time at the weir: the row says so rather than vanishing.
+                self.checks.push(Check {
+                    case: "flume_options".into(),
+                    quantity: format!("1 cm weir, {}", model.describe()),
+                    reference: "the paper: depth 1–2 cm, ρv² ≈ 150 Pa, peak ≈ 250 Pa, k 1–2".into(),
+                    result: "the weir was never loaded: no approaching flow to assess".into(),
+                    difference: String::new(),
+                    band: "k in 1–2".into(),
+                    pass: None,
+                    options,
+                });
+                continue;
+            };
             let k = a.k_peak;
             self.checks.push(Check {
                 case: "flume_options".into(),
@@ -704,20 +907,17 @@ impl Validator {
                 difference: format!("ρv² {:+.0} % of 150 Pa", 100.0 * (a.rho_v2_pa / 150.0 - 1.0)),
                 band: "k in 1–2".into(),
                 pass: None,
-                options: model.describe(),
+                options,
             });
         }
         Ok(())
     }
 
-    fn write_report(&self, full: bool) -> Result<PathBuf, ValidateError> {
+    fn write_report(&self, command: &str) -> Result<PathBuf, ValidateError> {
         let mut md = String::new();
         let _ = writeln!(
             md,
-            "# talus validation report ({})\n\nMade by `talus validate{} -o {}`. Every run's scenario and outputs are under `runs/`; the plots under `plots/`; every check in `validation.csv`.\n",
-            if full { "full set" } else { "quick set" },
-            if full { "" } else { " --quick" },
-            self.dir.display()
+            "# talus validation report\n\nMade by `{command}`. Every run's scenario and outputs are under `runs/`; the plots under `plots/`; every check in `validation.csv`.\n",
         );
         let _ = writeln!(
             md,
@@ -763,10 +963,6 @@ impl Validator {
     }
 }
 
-/// Particle spacing of the flume cases (m): coarser than Table 1's 1.5 mm so that the whole
-/// set runs in well under an hour on two cores.
-const FLUME_DX: Real = 0.0025;
-
 /// Model options compared on the flume.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum FlumeModel {
@@ -801,7 +997,7 @@ impl FlumeModel {
 /// The founding paper's flume (2 m, fed at 0.35 kg/s over 5 cm) at `slope`, with a weir of
 /// height `weir` 1.6 m down the bed, under `model`; Δx = FLUME_DX, 2.5 s, a station 1.2 m
 /// down the bed averaging over the last half second.
-fn flume(slope: Real, weir: Option<Real>, model: FlumeModel) -> String {
+fn flume(slope: Real, weir: Option<Real>, model: FlumeModel, numerics: &FlumeNumerics) -> String {
     let theta = slope.to_radians();
     let (length, drop) = (2.0 * theta.cos(), 2.0 * theta.sin());
     let rheology = match model {
@@ -823,6 +1019,8 @@ fn flume(slope: Real, weir: Option<Real>, model: FlumeModel) -> String {
         )
     });
     let station = 0.6 * length;
+    let (dx, c) = (numerics.dx, numerics.sound_speed);
+    let viscous_step = viscous_step_key(numerics.viscous_step);
     format!(
         r#"title = "Lachamp et al. (2002) flume, {slope} degrees"
 [terrain]
@@ -834,8 +1032,9 @@ rheology = {rheology}
 [bed]
 friction = {bed}
 {channel}[numerics]
-dx = {FLUME_DX}
-sound_speed = 30.0
+dx = {dx}
+sound_speed = {c}
+viscous_step = "{viscous_step}"
 [inflow]
 total_mass_rate = 0.35
 width = 0.05

@@ -523,3 +523,86 @@ time = 0.3
     // Friction never reverses a velocity.
     assert!(p.u.iter().all(|u| u.x >= -1e-9));
 }
+
+/// `numerics.viscous_step = "cap_viscosity"` on the founding paper's model as a Newtonian film
+/// (the `paper_film` validation case: 20° < φ, so the material never yields and flows at its
+/// dead-zone cap). The step is then the acoustic one, about eleven times the viscous limit of
+/// ζ⁰_max = 150 Pa·s here, and the film is the exact Newtonian film at the lowered viscosity
+/// ζ_step = ρ C h²/Δtₐ: h(q) = (3 ζ_step q/(ρ² g sin θ))^⅓. Were the cap not applied, the
+/// explicit step would be unstable or, with the step cut, q would be eleven times smaller.
+#[test]
+fn capped_viscosity_film_flows_as_the_newtonian_film_at_the_step_cap() {
+    let (h, dx, theta, rho, g) = (0.01, 0.001, 20f64.to_radians(), 1500.0, 9.81);
+    let length = 20.0 * dx;
+    let mut scene = common::scene(&format!(
+        r#"
+[terrain]
+points = [[0.0, 0.0], [{length}, 0.0]]
+[periodic]
+slope = 20.0
+[material]
+density = {rho}
+rheology = {{ kind = "mohr_coulomb" }}
+[bed]
+friction = {{ kind = "no_slip" }}
+[numerics]
+dx = {dx}
+sound_speed = 15.0
+gradient_correction = true
+artificial_viscosity = {{ alpha = 0.0 }}
+viscous_step = "cap_viscosity"
+[[release]]
+s_start = 0.0
+s_end = {length}
+thickness = {h}
+[end]
+time = 0.06
+"#
+    ));
+    let solver = &mut scene.solver;
+    let limit_step = solver.initial_limits();
+    let mut records = Vec::new();
+    // Steady after a few 4h²/(π²ν) ≈ 4.5 ms at ν = ζ_step/ρ ≈ 9e-3 m²/s.
+    advance(solver, 0.06, 0.06, &mut records);
+    let nu_cap = solver.viscosity_cap_last();
+    let zeta_step = rho * nu_cap;
+    let h_sph = solver.numerics().h();
+    // The step the cap carries is the acoustic one (the film moves at 2 cm/s ≪ c).
+    let acoustic = 0.25 * h_sph / 15.0;
+    assert!(
+        (nu_cap - 0.125 * h_sph * h_sph / acoustic).abs() < 0.01 * nu_cap,
+        "ν_cap = {nu_cap:.4e} m²/s"
+    );
+    assert!(
+        (solver.steps() as f64) < 1.05 * 0.06 / acoustic,
+        "{} steps: not the acoustic step",
+        solver.steps()
+    );
+    assert!(limit_step.viscous >= limit_step.acoustic.min(limit_step.force));
+    let p = solver.particles();
+    // ζ was capped at ρ ν_cap with the density before the step's update; ρ has moved since by
+    // far less than its whole hydrostatic range ρ g h/c² = 0.04 %, hence the 0.1 %.
+    assert!(
+        solver
+            .stress()
+            .iter()
+            .zip(&p.rho)
+            .all(|(s, r)| s.zeta <= 1.001 * r * nu_cap),
+        "an apparent viscosity above the cap"
+    );
+    assert!(solver.counts().viscosity_capped > 0);
+    let q = p.u.iter().zip(&p.m).map(|(u, m)| m * u.x).sum::<f64>() / length;
+    let h_q = (3.0 * zeta_step * q / (rho * rho * g * theta.sin())).cbrt();
+    let rel = (h_q - h) / h;
+    eprintln!(
+        "capped film: ζ_step = {zeta_step:.2} Pa·s, {} steps, depth at q {:+.2} %",
+        solver.steps(),
+        100.0 * rel
+    );
+    // The band of the paper_film case: the pinned first layer, Δx/(2h).
+    assert!(
+        rel.abs() < dx / (2.0 * h),
+        "depth at q {:+.2} %",
+        100.0 * rel
+    );
+}

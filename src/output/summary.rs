@@ -168,6 +168,12 @@ pub struct Guards {
     pub wall_guard: u64,
     /// Particles that escaped through the top or bottom of the domain.
     pub escaped: u64,
+    /// Particle-steps whose apparent viscosity was lowered to what the step carries, ζ_step =
+    /// ρ C h²/Δtₐ (`numerics.viscous_step = "cap_viscosity"`; 0 otherwise).
+    pub viscosity_capped_particle_steps: u64,
+    /// ζ_step at ρ₀ in the last step (Pa·s); null unless `numerics.viscous_step =
+    /// "cap_viscosity"`.
+    pub viscosity_cap_last_pa_s: Option<Real>,
 }
 
 /// Machine-dependent figures.

@@ -12,6 +12,14 @@
 //!
 //! The solver permutes its particle arrays into the sorted order, so a cell's particles, and
 //! the three rows of neighbours, are contiguous in memory.
+//!
+//! Once per step, [`CellList::list_neighbours`] marks which candidates of those three ranges
+//! are neighbours, one bit each, without a branch; the passes then visit the marked ones
+//! only ([`CellList::for_each_listed`]). In a flow, whether the next candidate lies within 2h
+//! is a coin toss that the processor's branch predictor loses two passes out of two (on the
+//! initial lattice it is the same pattern for every particle and is learnt): measured, the
+//! passes ran 2.5 × slower in a flowing dam break than on its lattice with the same
+//! candidates. [`CellList::for_each_neighbour`] keeps the filtering gather.
 
 use crate::math::{Real, Vec2};
 
@@ -26,13 +34,16 @@ pub struct CellList {
     /// Sort permutation: `order[k]` is the index (before sorting) of the k-th sorted particle.
     order: Vec<u32>,
     keys: Vec<(u32, u32)>,
-    keys_sorted: Vec<(u32, u32)>,
+    /// (column, row, input index) of each particle, sorted by column, then row.
+    keys_sorted: Vec<[u32; 3]>,
     column_count: Vec<u32>,
     cursor: Vec<u32>,
     /// First occupied cell of each column (length columns + 1).
     column_cells: Vec<u32>,
     /// Row of each occupied cell.
     cell_row: Vec<u32>,
+    /// Column of each occupied cell.
+    cell_column: Vec<u32>,
     /// First sorted particle of each occupied cell (length cells + 1).
     cell_start: Vec<u32>,
     /// For each occupied cell, the particle ranges [start, end) of its 3 × 3 neighbourhood,
@@ -45,7 +56,21 @@ pub struct CellList {
     /// For each occupied cell, the x shift to add to the particles of each of its three
     /// neighbour ranges (±L across the period, else 0).
     cell_shift: Vec<[Real; 3]>,
+    /// For each sorted particle and each of its three ranges (a, b), bit k set when particle
+    /// a + k is a neighbour ([`CellList::list_neighbours`]); a range longer than
+    /// [`LISTED_RANGE`] is not marked and is filtered instead.
+    listed: Vec<[u32; 3]>,
+    /// The squared radius of the last [`CellList::list_neighbours`] (m²).
+    listed_radius2: Real,
 }
+
+/// Longest candidate range whose neighbours are marked as bits (one `u32`); about 17
+/// candidates in a lattice's range at 2h = 2.4 Δx, so only a strongly compressed or
+/// tightly packed cell falls back to filtering.
+pub const LISTED_RANGE: usize = 32;
+
+/// Fewest particles (or cells) a parallel task takes.
+const CHUNK: usize = 256;
 
 impl CellList {
     /// Makes x periodic with period `length` from `x0` (positions must lie in
@@ -58,16 +83,30 @@ impl CellList {
     /// particle array (`sorted[k] = unsorted[order[k]]`); after the caller has applied it,
     /// [`CellList::neighbour_ranges`] is valid for the sorted positions.
     pub fn build(&mut self, positions: &[Vec2], radius: Real) -> &[u32] {
+        use rayon::prelude::*;
         let n = positions.len();
         self.cell = radius * (1.0 + 1e-9);
-        let (mut lo, mut hi) = (
-            Vec2::repeat(Real::INFINITY),
-            Vec2::repeat(Real::NEG_INFINITY),
-        );
-        for p in positions {
-            lo = lo.inf(p);
-            hi = hi.sup(p);
-        }
+        let (mut lo, mut hi) = positions
+            .par_iter()
+            .with_min_len(CHUNK)
+            .fold(
+                || {
+                    (
+                        Vec2::repeat(Real::INFINITY),
+                        Vec2::repeat(Real::NEG_INFINITY),
+                    )
+                },
+                |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+            )
+            .reduce(
+                || {
+                    (
+                        Vec2::repeat(Real::INFINITY),
+                        Vec2::repeat(Real::NEG_INFINITY),
+                    )
+                },
+                |(a, b), (c, d)| (a.inf(&c), b.sup(&d)),
+            );
         if n == 0 {
             lo = Vec2::zeros();
             hi = Vec2::zeros();
@@ -89,11 +128,12 @@ impl CellList {
         let last_column = (self.columns - 1) as u32;
         // Keys: (column, row) of each particle, in input order.
         self.keys.clear();
-        self.keys.extend(positions.iter().map(|p| {
-            let c = (((p.x - lo.x) * inv_x) as u32).min(last_column);
-            let r = ((p.y - lo.y) * inv) as u32;
-            (c, r)
-        }));
+        self.keys
+            .par_extend(positions.par_iter().with_min_len(CHUNK).map(|p| {
+                let c = (((p.x - lo.x) * inv_x) as u32).min(last_column);
+                let r = ((p.y - lo.y) * inv) as u32;
+                (c, r)
+            }));
         // Counting sort by column (stable).
         self.column_count.clear();
         self.column_count.resize(self.columns + 1, 0);
@@ -103,41 +143,41 @@ impl CellList {
         for c in 0..self.columns {
             self.column_count[c + 1] += self.column_count[c];
         }
-        self.order.clear();
-        self.order.resize(n, 0);
         self.keys_sorted.clear();
-        self.keys_sorted.resize(n, (0, 0));
+        self.keys_sorted.resize(n, [0; 3]);
         {
             self.cursor.clear();
             self.cursor.extend_from_slice(&self.column_count);
-            for (i, &key) in self.keys.iter().enumerate() {
-                let slot = &mut self.cursor[key.0 as usize];
-                self.order[*slot as usize] = i as u32;
-                self.keys_sorted[*slot as usize] = key;
+            for (i, &(c, r)) in self.keys.iter().enumerate() {
+                let slot = &mut self.cursor[c as usize];
+                self.keys_sorted[*slot as usize] = [c, r, i as u32];
                 *slot += 1;
             }
         }
-        // Stable insertion sort by row within each column.
-        for c in 0..self.columns {
-            let (a, b) = (
-                self.column_count[c] as usize,
-                self.column_count[c + 1] as usize,
-            );
-            for k in a + 1..b {
-                let key = self.keys_sorted[k];
-                let idx = self.order[k];
-                let mut j = k;
-                while j > a && self.keys_sorted[j - 1].1 > key.1 {
-                    self.keys_sorted[j] = self.keys_sorted[j - 1];
-                    self.order[j] = self.order[j - 1];
-                    j -= 1;
+        // Stable insertion sort by row within each column, the columns in parallel.
+        self.keys_sorted
+            .par_chunk_by_mut(|a, b| a[0] == b[0])
+            .for_each(|column| {
+                for k in 1..column.len() {
+                    let key = column[k];
+                    let mut j = k;
+                    while j > 0 && column[j - 1][1] > key[1] {
+                        column[j] = column[j - 1];
+                        j -= 1;
+                    }
+                    column[j] = key;
                 }
-                self.keys_sorted[j] = key;
-                self.order[j] = idx;
-            }
-        }
+            });
+        self.order.clear();
+        self.order.par_extend(
+            self.keys_sorted
+                .par_iter()
+                .with_min_len(CHUNK)
+                .map(|key| key[2]),
+        );
         // Occupied cells.
         self.cell_row.clear();
+        self.cell_column.clear();
         self.cell_start.clear();
         self.column_cells.clear();
         self.column_cells.resize(self.columns + 1, 0);
@@ -145,12 +185,13 @@ impl CellList {
         self.particle_cell.resize(n, 0);
         let mut prev: Option<(u32, u32)> = None;
         for k in 0..n {
-            let key = self.keys_sorted[k];
-            if prev != Some(key) {
-                self.cell_row.push(key.1);
+            let [c, r, _] = self.keys_sorted[k];
+            if prev != Some((c, r)) {
+                self.cell_row.push(r);
+                self.cell_column.push(c);
                 self.cell_start.push(k as u32);
-                self.column_cells[key.0 as usize + 1] += 1;
-                prev = Some(key);
+                self.column_cells[c as usize + 1] += 1;
+                prev = Some((c, r));
             }
             self.particle_cell[k] = (self.cell_row.len() - 1) as u32;
         }
@@ -158,20 +199,30 @@ impl CellList {
         for c in 0..self.columns {
             self.column_cells[c + 1] += self.column_cells[c];
         }
-        // Neighbourhood ranges of each occupied cell.
+        // Neighbourhood ranges of each occupied cell, the cells in parallel.
         let cells = self.cell_row.len();
         self.cell_ranges.clear();
         self.cell_ranges.resize(cells, [(0, 0); 3]);
         self.cell_shift.clear();
         self.cell_shift.resize(cells, [0.0; 3]);
         let columns = self.columns as i64;
-        for c in 0..self.columns {
-            for k in self.column_cells[c] as usize..self.column_cells[c + 1] as usize {
-                let row = self.cell_row[k];
-                let mut ranges = [(0u32, 0u32); 3];
+        let (period, column_cells, cell_row, cell_column, cell_start) = (
+            self.period,
+            &self.column_cells,
+            &self.cell_row,
+            &self.cell_column,
+            &self.cell_start,
+        );
+        self.cell_ranges
+            .par_iter_mut()
+            .zip(self.cell_shift.par_iter_mut())
+            .with_min_len(CHUNK)
+            .enumerate()
+            .for_each(|(k, (ranges, shift))| {
+                let (c, row) = (cell_column[k] as i64, cell_row[k]);
                 for (slot, dc) in [-1i64, 0, 1].into_iter().enumerate() {
-                    let mut cc = c as i64 + dc;
-                    if let Some((_, length)) = self.period {
+                    let mut cc = c + dc;
+                    if let Some((_, length)) = period {
                         // Across the period: the neighbour column's particles are seen shifted
                         // by ∓L. Fewer than three columns would meet one column twice.
                         if columns < 3 && dc != 0 {
@@ -179,27 +230,25 @@ impl CellList {
                         }
                         if cc < 0 {
                             cc += columns;
-                            self.cell_shift[k][slot] = -length;
+                            shift[slot] = -length;
                         } else if cc >= columns {
                             cc -= columns;
-                            self.cell_shift[k][slot] = length;
+                            shift[slot] = length;
                         }
                     }
-                    if cc < 0 || cc as usize >= self.columns {
+                    if cc < 0 || cc >= columns {
                         continue;
                     }
                     let (a, b) = (
-                        self.column_cells[cc as usize] as usize,
-                        self.column_cells[cc as usize + 1] as usize,
+                        column_cells[cc as usize] as usize,
+                        column_cells[cc as usize + 1] as usize,
                     );
-                    let rows = &self.cell_row[a..b];
+                    let rows = &cell_row[a..b];
                     let first = a + rows.partition_point(|&r| r + 1 < row);
                     let last = a + rows.partition_point(|&r| r <= row + 1);
-                    ranges[slot] = (self.cell_start[first], self.cell_start[last]);
+                    ranges[slot] = (cell_start[first], cell_start[last]);
                 }
-                self.cell_ranges[k] = ranges;
-            }
-        }
+            });
         &self.order
     }
 
@@ -236,6 +285,87 @@ impl CellList {
         }
     }
 
+    /// Marks, for every sorted particle i, the candidates j ≠ i of its three ranges closer than
+    /// `radius2`'s root (the same test as [`CellList::for_each_neighbour`]), for
+    /// [`CellList::for_each_listed`]. Valid until the positions change.
+    pub fn list_neighbours(&mut self, x: &[Vec2], radius2: Real) {
+        use rayon::prelude::*;
+        let n = x.len();
+        self.listed.resize(n, [0; 3]);
+        self.listed_radius2 = radius2;
+        let (cell_ranges, particle_cell, cell_shift) =
+            (&self.cell_ranges, &self.particle_cell, &self.cell_shift);
+        self.listed
+            .par_iter_mut()
+            .with_min_len(CHUNK)
+            .enumerate()
+            .for_each(|(i, marks)| {
+                let cell = particle_cell[i] as usize;
+                for (slot, &(a, b)) in cell_ranges[cell].iter().enumerate() {
+                    let (a, b) = (a as usize, b as usize);
+                    let mut bits = 0u32;
+                    if b - a <= LISTED_RANGE {
+                        let (xi, zi) = (x[i].x - cell_shift[cell][slot], x[i].y);
+                        // Four candidates at a time, so that the compiler can pair them.
+                        let chunks = x[a..b].chunks_exact(4);
+                        let rest = chunks.remainder();
+                        for (c, q) in chunks.enumerate() {
+                            let d2: [Real; 4] = std::array::from_fn(|l| {
+                                let (dx, dz) = (xi - q[l].x, zi - q[l].y);
+                                dx * dx + dz * dz
+                            });
+                            let m = u32::from(d2[0] < radius2)
+                                | u32::from(d2[1] < radius2) << 1
+                                | u32::from(d2[2] < radius2) << 2
+                                | u32::from(d2[3] < radius2) << 3;
+                            bits |= m << (4 * c);
+                        }
+                        let base = (b - a) - rest.len();
+                        for (k, xj) in rest.iter().enumerate() {
+                            let (dx, dz) = (xi - xj.x, zi - xj.y);
+                            bits |= u32::from(dx * dx + dz * dz < radius2) << (base + k);
+                        }
+                        if (a..b).contains(&i) {
+                            bits &= !(1 << (i - a));
+                        }
+                    }
+                    marks[slot] = bits;
+                }
+            });
+    }
+
+    /// Calls `f(j, xᵢ − xⱼ, |xᵢ − xⱼ|²)` for every neighbour j of sorted particle i that the last
+    /// [`CellList::list_neighbours`] marked (ranges too long to mark are filtered here), in
+    /// the same order as [`CellList::for_each_neighbour`] with the same radius, so that every
+    /// sum comes out bitwise the same.
+    #[inline(always)]
+    pub fn for_each_listed(&self, i: usize, x: &[Vec2], mut f: impl FnMut(usize, Vec2, Real)) {
+        let xi = x[i];
+        let cell = self.particle_cell[i] as usize;
+        let marks = &self.listed[i];
+        for (slot, &(a, b)) in self.neighbour_ranges(i).iter().enumerate() {
+            let a = a as usize;
+            let xi = Vec2::new(xi.x - self.cell_shift[cell][slot], xi.y);
+            if b as usize - a <= LISTED_RANGE {
+                let mut bits = marks[slot];
+                while bits != 0 {
+                    let j = a + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    let r = xi - x[j];
+                    f(j, r, r.norm_squared());
+                }
+            } else {
+                for (k, xj) in x[a..b as usize].iter().enumerate() {
+                    let r = xi - xj;
+                    let r2 = r.norm_squared();
+                    if r2 < self.listed_radius2 && a + k != i {
+                        f(a + k, r, r2);
+                    }
+                }
+            }
+        }
+    }
+
     /// Number of occupied cells.
     pub fn occupied_cells(&self) -> usize {
         self.cell_row.len()
@@ -244,12 +374,15 @@ impl CellList {
     /// Heap bytes held by the structure.
     pub fn heap_bytes(&self) -> usize {
         self.order.capacity() * 4
-            + (self.keys.capacity() + self.keys_sorted.capacity()) * 8
+            + self.keys.capacity() * 8
+            + self.keys_sorted.capacity() * 12
             + (self.column_count.capacity() + self.column_cells.capacity()) * 4
-            + (self.cell_row.capacity() + self.cell_start.capacity()) * 4
+            + (self.cell_row.capacity() + self.cell_column.capacity()) * 4
+            + self.cell_start.capacity() * 4
             + self.cell_ranges.capacity() * 24
             + self.particle_cell.capacity() * 4
             + self.cell_shift.capacity() * 24
+            + self.listed.capacity() * 12
     }
 }
 

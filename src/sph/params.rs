@@ -26,6 +26,9 @@ pub struct Numerics {
     /// Viscous time-step factor C in Δt ≤ C h² ρ/ζmax. Default 0.125.
     #[serde(default = "default_viscous_factor")]
     pub viscous_factor: Real,
+    /// How the explicit viscous limit Δt ≤ C h² ρ/ζ is met. Default `limit_step`.
+    #[serde(default)]
+    pub viscous_step: ViscousStep,
     /// Monaghan's artificial viscosity (Eqs. 7–8).
     #[serde(default)]
     pub artificial_viscosity: ArtificialViscosity,
@@ -118,6 +121,28 @@ impl Default for ArtificialViscosity {
     }
 }
 
+/// How a step meets the explicit viscous limit Δt ≤ C h² ρ/ζmax (`viscous_factor` C).
+///
+/// A dead-zone cap such as the founding paper's ζ⁰_max = 150 Pa·s makes that limit three to
+/// five times tighter than the acoustic one (DESIGN.md §2), although the particles it binds
+/// hardly move: the cap only stands in for the rigid, unyielded material of the
+/// Mohr–Coulomb model (Lachamp et al. 2002, Sect. 2.3), and any cap large enough that the
+/// creep it allows stays far below the critical speed makes the same dead zone.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ViscousStep {
+    /// The step is cut to the viscous limit: the material model exactly as written.
+    #[default]
+    LimitStep,
+    /// The step is set by the acoustic and force limits alone (Δtₐ), and in each step any
+    /// apparent viscosity above what that step carries, ζ_step = ρ C h²/Δtₐ, is lowered to
+    /// it. Where it binds this changes the model: a dead zone capped at ζ⁰_max creeps
+    /// ζ⁰_max/ζ_step times faster (the run reports ζ_step and counts the particle-steps it
+    /// lowered). Use it where that creep stays well below the critical speed and the result
+    /// is shown not to depend on it (validation/README.md, the dead-zone sweep).
+    CapViscosity,
+}
+
 /// How a wall pushes the particles near it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -175,6 +200,7 @@ impl Numerics {
             cfl: default_quarter(),
             force_factor: default_quarter(),
             viscous_factor: default_viscous_factor(),
+            viscous_step: ViscousStep::default(),
             artificial_viscosity: ArtificialViscosity::default(),
             gravity: default_gravity(),
             wall_force: WallForce::default(),

@@ -91,9 +91,16 @@ impl PermuteScratch {
     }
 }
 
-fn permute<T: Copy>(v: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {
+fn permute<T: Copy + Send + Sync>(v: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {
+    use rayon::prelude::*;
     scratch.clear();
-    scratch.extend(order.iter().map(|&k| v[k as usize]));
+    let from = &*v;
+    scratch.par_extend(
+        order
+            .par_iter()
+            .with_min_len(256)
+            .map(|&k| from[k as usize]),
+    );
     std::mem::swap(v, scratch);
 }
 

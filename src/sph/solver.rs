@@ -25,9 +25,9 @@ use crate::math::{Real, Vec2, vec2};
 use crate::sph::boundary::{self, WallContact, WallModel};
 use crate::sph::eos::LinearEos;
 use crate::sph::inflow::Inflow;
-use crate::sph::kernel::CubicSpline;
+use crate::sph::kernel::{CubicSpline, GradientTable};
 use crate::sph::neighbours::CellList;
-use crate::sph::params::{GuardLimits, Numerics};
+use crate::sph::params::{GuardLimits, Numerics, ViscousStep};
 use crate::sph::particles::{Particles, PermuteScratch, retain};
 use crate::sph::rheology::{LocalState, Rheology};
 use crate::sph::timestep::TimeStepLimits;
@@ -143,6 +143,9 @@ pub struct GuardCounts {
     pub injected: u64,
     /// Mass that entered through the inflow (kg/m).
     pub injected_mass: Real,
+    /// Particle-steps whose apparent viscosity was lowered to what the step carries
+    /// (`numerics.viscous_step = "cap_viscosity"`).
+    pub viscosity_capped: u64,
 }
 
 /// Why a run stopped early.
@@ -207,8 +210,8 @@ pub struct StepReport {
 /// One stage of [`Solver::step`], in the order a step runs them (see [`Solver::run_stage`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
-    /// The cell-linked neighbour list, rebuilt by counting sort, and the particles reordered
-    /// by cell.
+    /// The cell-linked neighbour list, rebuilt by counting sort, the particles reordered by
+    /// cell, and each particle's neighbours marked among its candidates.
     Neighbours,
     /// The wall geometry within 2h of each particle.
     Walls,
@@ -234,6 +237,7 @@ pub struct Solver {
     numerics: Numerics,
     guards: GuardLimits,
     kernel: CubicSpline,
+    grad_table: GradientTable,
     eos: LinearEos,
     rheology: Box<dyn Rheology>,
     walls: Walls,
@@ -261,6 +265,9 @@ pub struct Solver {
     last: Option<StepReport>,
     /// Largest acceleration of the last step (m/s²), for the force limit of the next.
     last_max_acc: Real,
+    /// Largest kinematic viscosity ζ/ρ the current step allows (m²/s): C h²/Δtₐ under
+    /// `ViscousStep::CapViscosity`, ∞ otherwise.
+    nu_cap: Real,
     scratch_real: Vec<Real>,
     inflow: Option<Inflow>,
     /// A periodic strip (x₀, L): x wraps into [x₀, x₀ + L).
@@ -303,6 +310,7 @@ impl Solver {
             },
             numerics,
             guards,
+            grad_table: GradientTable::new(&kernel),
             kernel,
             rheology,
             walls,
@@ -325,6 +333,7 @@ impl Solver {
             counts: GuardCounts::default(),
             last: None,
             last_max_acc,
+            nu_cap: Real::INFINITY,
             scratch_real: Vec::new(),
             inflow: None,
             period: None,
@@ -468,14 +477,34 @@ impl Solver {
 
     /// The time-step limits for the current state, before any step has been taken: the
     /// acoustic limit at rest, the force limit under gravity alone, the viscous limit at the
-    /// rheology's largest viscosity.
+    /// rheology's largest viscosity (lowered to what the step carries under
+    /// `ViscousStep::CapViscosity`).
     pub fn initial_limits(&self) -> TimeStepLimits {
-        TimeStepLimits::new(
-            &self.numerics,
-            0.0,
-            self.numerics.gravity,
-            self.rheology.max_viscosity() / self.eos.rho0,
-        )
+        let nu = self.rheology.max_viscosity() / self.eos.rho0;
+        let nu_cap = self.viscosity_cap(0.0, self.numerics.gravity);
+        TimeStepLimits::new(&self.numerics, 0.0, self.numerics.gravity, nu.min(nu_cap))
+    }
+
+    /// The largest kinematic viscosity ζ/ρ (m²/s) the last step allowed: C h²/Δtₐ with Δtₐ
+    /// the acoustic and force limits' step, under `numerics.viscous_step = "cap_viscosity"`;
+    /// ∞ otherwise (and before the first step).
+    pub fn viscosity_cap_last(&self) -> Real {
+        self.nu_cap
+    }
+
+    /// C h²/Δtₐ (m²/s) for the largest speed (m/s) and acceleration (m/s²) under
+    /// `ViscousStep::CapViscosity`, with Δtₐ the smaller of the acoustic and force limits;
+    /// ∞ under `ViscousStep::LimitStep`. Explicit diffusion at this kinematic viscosity is
+    /// stable at Δtₐ, so capping ζ/ρ here leaves the step to the other two limits.
+    fn viscosity_cap(&self, max_speed: Real, max_acc: Real) -> Real {
+        match self.numerics.viscous_step {
+            ViscousStep::LimitStep => Real::INFINITY,
+            ViscousStep::CapViscosity => {
+                let l = TimeStepLimits::new(&self.numerics, max_speed, max_acc, 0.0);
+                let h = self.numerics.h();
+                self.numerics.viscous_factor * h * h / l.acoustic.min(l.force)
+            }
+        }
     }
 
     /// Evaluates stress and rates for the current state without advancing it (the particle
@@ -484,6 +513,7 @@ impl Solver {
         self.sort();
         self.update_pressure();
         self.find_wall_contacts();
+        self.nu_cap = self.viscosity_cap(self.max_speed(), self.last_max_acc);
         self.pass_density_and_stress();
         self.update_stress_over_rho2();
         self.pass_momentum();
@@ -514,8 +544,20 @@ impl Solver {
         self.sort();
         self.update_pressure();
         self.find_wall_contacts();
+        let max_speed = self.max_speed();
+        self.nu_cap = self.viscosity_cap(max_speed, self.last_max_acc);
         self.pass_density_and_stress();
-        let limits = self.limits();
+        let limits = self.limits(max_speed);
+        if self.nu_cap.is_finite() {
+            let nu_cap = self.nu_cap;
+            self.counts.viscosity_capped += self
+                .stress
+                .par_iter()
+                .with_min_len(MIN_CHUNK)
+                .zip(self.particles.rho.par_iter())
+                .filter(|(s, rho)| s.zeta >= **rho * nu_cap)
+                .count() as u64;
+        }
         let dt = limits.dt().min(dt_max);
         // Without tension a particle below ρ₀ carries no pressure; its density is held at ρ₀
         // (the same state for the momentum and energy equations), so that a particle that left
@@ -563,9 +605,13 @@ impl Solver {
         Ok(report)
     }
 
+    /// The cell list, the particles reordered by cell, and each particle's neighbours marked.
     fn sort(&mut self) {
-        let order = self.cells.build(&self.particles.x, self.kernel.support());
+        let support = self.kernel.support();
+        let order = self.cells.build(&self.particles.x, support);
         self.particles.permute(order, &mut self.scratch);
+        self.cells
+            .list_neighbours(&self.particles.x, support * support);
     }
 
     fn update_pressure(&mut self) {
@@ -619,12 +665,12 @@ impl Solver {
         let n = self.particles.len();
         self.stress.resize(n, Stress::default());
         self.rates.resize(n, Rates::default());
-        let (kernel, cells, particles, pressure) =
-            (&self.kernel, &self.cells, &self.particles, &self.pressure);
+        let (cells, particles, pressure) = (&self.cells, &self.particles, &self.pressure);
+        let grad_table = &self.grad_table;
         let (wall_model, contacts) = (&self.wall_model, &self.wall_contacts);
         let rheology = self.rheology.as_ref();
         let correct = self.numerics.gradient_correction;
-        let r2max = kernel.support() * kernel.support();
+        let nu_cap = self.nu_cap;
         self.stress
             .par_iter_mut()
             .with_min_len(MIN_CHUNK)
@@ -637,9 +683,9 @@ impl Solver {
                 // (∇u)ₐ = Σᵦ (mᵦ/ρᵦ)(uᵦ − uₐ) ⊗ ∇ₐWₐᵦ
                 let (mut gxx, mut gxz, mut gzx, mut gzz) = (0.0, 0.0, 0.0, 0.0);
                 let (mut mxx, mut mxz, mut mzx, mut mzz) = (0.0, 0.0, 0.0, 0.0);
-                cells.for_each_neighbour(i, &particles.x, r2max, |j, r, r2| {
+                cells.for_each_listed(i, &particles.x, |j, r, r2| {
                     count += 1;
-                    let gw = r * kernel.grad_factor(r2.sqrt());
+                    let gw = r * grad_table.factor(r2);
                     let mj = particles.m[j];
                     let uji = particles.u[j] - ui;
                     // Eq. 5: dρₐ/dt = Σᵦ mᵦ (uₐ − uᵦ)·∇ₐWₐᵦ
@@ -683,12 +729,14 @@ impl Solver {
                     // ε̇ = ½(∇u + ∇uᵀ); |ε̇₁ − ε̇₂| = √((ε̇xx − ε̇zz)² + 4 ε̇xz²)
                     let exz = 0.5 * (gxz + gzx);
                     let shear_rate = ((gxx - gzz).powi(2) + 4.0 * exz * exz).sqrt();
-                    let zeta = rheology.apparent_viscosity(&LocalState {
-                        pressure: pressure[i],
-                        shear_rate,
-                        speed: ui.norm(),
-                        density: rhoi,
-                    });
+                    let zeta = rheology
+                        .apparent_viscosity(&LocalState {
+                            pressure: pressure[i],
+                            shear_rate,
+                            speed: ui.norm(),
+                            density: rhoi,
+                        })
+                        .min(rhoi * nu_cap);
                     // τ = 2ζ(ε̇ − ½ tr(ε̇) I): τxx = ζ (ε̇xx − ε̇zz), τxz = 2ζ ε̇xz
                     *stress = Stress {
                         zeta,
@@ -726,7 +774,6 @@ impl Solver {
         } else {
             rho0
         };
-        let r2max = kernel.support() * kernel.support();
         self.scratch_real.resize(particles.len(), 0.0);
         self.scratch_real
             .par_iter_mut()
@@ -736,7 +783,7 @@ impl Solver {
                 // The particle itself, then its neighbours.
                 let self_vw = particles.m[i] / particles.rho[i] * kernel.w(0.0);
                 let (mut excess, mut share) = (self_vw * (particles.rho[i] - rho0), self_vw);
-                cells.for_each_neighbour(i, &particles.x, r2max, |j, _, r2| {
+                cells.for_each_listed(i, &particles.x, |j, _, r2| {
                     let vw = particles.m[j] / particles.rho[j] * kernel.w(r2.sqrt());
                     excess += vw * (particles.rho[j] - rho0);
                     share += vw;
@@ -796,12 +843,13 @@ impl Solver {
             &self.minus_p_over_rho2,
         );
         let (wall_model, gravity) = (&self.wall_model, self.gravity);
+        let grad_table = &self.grad_table;
         let contacts = &self.wall_contacts;
         let h = kernel.h;
         let c = self.numerics.sound_speed;
         let av = self.numerics.artificial_viscosity;
         let eta2 = (av.eta_factor * h).powi(2);
-        let r2max = kernel.support() * kernel.support();
+        let (minus_ac, beta_h) = (-av.alpha * c, av.beta * h);
         self.rates
             .par_iter_mut()
             .with_min_len(MIN_CHUNK)
@@ -814,18 +862,20 @@ impl Solver {
                     ([0.0; 3], iso[i])
                 };
                 let mut acc = Vec2::zeros();
-                cells.for_each_neighbour(i, &particles.x, r2max, |j, r, r2| {
-                    let gw = r * kernel.grad_factor(r2.sqrt());
+                cells.for_each_listed(i, &particles.x, |j, r, r2| {
+                    let gw = r * grad_table.factor(r2);
                     let mj = particles.m[j];
                     let vr = (ui - particles.u[j]).dot(&r);
-                    // Eqs. 7–8
-                    let pi = if vr < 0.0 {
-                        let mu = h * vr / (r2 + eta2);
-                        let rho_bar = (mi * rhoi + mj * particles.rho[j]) / (mi + mj);
-                        (-av.alpha * c * mu + av.beta * mu * mu) / rho_bar
-                    } else {
-                        0.0
-                    };
+                    // Eqs. 7–8, Π = μ(−a c + b μ)/ρ̄ with μ = h v/(r² + η²), v = uₐᵦ·rₐᵦ
+                    // when the pair approaches (v < 0), else Π = 0, and ρ̄ = (mₐρₐ + mᵦρᵦ)/
+                    // (mₐ + mᵦ), written with one division: Π = h v (mₐ + mᵦ)(−a c d + b h v)
+                    // /(d² (mₐρₐ + mᵦρᵦ)), d = r² + η². It is computed for every pair with
+                    // v = 0 for a receding one (Π = 0): whether a pair approaches is a coin
+                    // toss in a flow, and the branch cost more than the arithmetic.
+                    let v = vr.min(0.0);
+                    let d = r2 + eta2;
+                    let pi = h * v * (mi + mj) * (minus_ac * d + beta_h * v)
+                        / (d * d * (mi * rhoi + mj * particles.rho[j]));
                     // Eq. 4: Σᵦ mᵦ (σₐ/ρₐ² + σᵦ/ρᵦ² − Πₐᵦ I)·∇ₐWₐᵦ
                     if VISCOUS {
                         let sj = sig[j];
@@ -844,15 +894,18 @@ impl Solver {
             });
     }
 
-    fn limits(&self) -> TimeStepLimits {
-        let max_speed = self
-            .particles
+    /// Largest particle speed (m/s).
+    fn max_speed(&self) -> Real {
+        self.particles
             .u
             .par_iter()
             .with_min_len(MIN_CHUNK)
             .map(|u| u.norm_squared())
             .reduce(|| 0.0, Real::max)
-            .sqrt();
+            .sqrt()
+    }
+
+    fn limits(&self, max_speed: Real) -> TimeStepLimits {
         let max_nu = self
             .stress
             .par_iter()
