@@ -284,6 +284,19 @@ pub fn richardson(spacings: &[Real], f: &[Real]) -> (Real, String) {
     let mut said = "order 1 assumed (two runs)".to_string();
     if n >= 3 {
         let d0 = f[n - 2] - f[n - 3];
+        if d0 * d1 < 0.0 {
+            // An oscillating sequence has no observed order; extrapolating it would name a
+            // limit between the runs and call the coarsest run converged.
+            return (
+                Real::NAN,
+                format!(
+                    "not estimated (the three finest runs oscillate: {:.4e}, {:.4e}, {:.4e})",
+                    f[n - 3],
+                    f[n - 2],
+                    f[n - 1]
+                ),
+            );
+        }
         if d1.abs() > 0.0 && d0.abs() > d1.abs() {
             p = (d0.abs() / d1.abs()).ln() / ratio.ln();
             said = format!("observed order {p:.2}");
@@ -477,6 +490,13 @@ fn set_key(v: &mut toml::Value, key: &str, value: toml::Value) -> Result<(), Str
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn richardson_gives_no_estimate_for_an_oscillating_sequence() {
+        let (limit, how) = richardson(&[0.008, 0.004, 0.002], &[3449.0, 5833.0, 4616.0]);
+        assert!(limit.is_nan(), "{limit}: {how}");
+        assert!(how.contains("oscillate"), "{how}");
+    }
 
     #[test]
     fn richardson_recovers_the_limit_and_order_of_a_power_law() {

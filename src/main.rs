@@ -309,6 +309,7 @@ fn main() -> ExitCode {
                         e,
                         talus::converge::ConvergeError::Scenario { .. }
                             | talus::converge::ConvergeError::Option { .. }
+                            | talus::converge::ConvergeError::Before { .. }
                     );
                     ExitCode::from(if input { 2 } else { 1 })
                 }

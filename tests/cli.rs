@@ -582,6 +582,81 @@ fn converge_runs_each_spacing_and_option_and_charts_error_against_cost() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("option `oops`"));
 }
 
+/// `--before` reads an earlier convergence.csv (a missing one is named before any run), and
+/// `talus validate --case` names a case that is not in the set, with the set's cases.
+#[test]
+fn converge_before_and_validate_case_name_their_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "tiny.toml", TINY);
+    let out = talus(
+        &["converge", "tiny.toml", "--dx", "0.02,0.01", "-o", "first"],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = talus(
+        &[
+            "converge",
+            "tiny.toml",
+            "--dx",
+            "0.02,0.01",
+            "--before",
+            "earlier=first/convergence.csv",
+            "-o",
+            "second",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let md = std::fs::read_to_string(dir.path().join("second/convergence.md")).unwrap();
+    assert!(md.contains("- earlier: `first/convergence.csv`"), "{md}");
+    let out = talus(
+        &[
+            "converge",
+            "tiny.toml",
+            "--dx",
+            "0.02",
+            "--before",
+            "x=nope.csv",
+            "-o",
+            "third",
+        ],
+        dir.path(),
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--before nope.csv: no such file"));
+    assert!(
+        !dir.path().join("third").exists(),
+        "no run before the bad file is found"
+    );
+    let out = talus(
+        &["validate", "--quick", "--case", "flume", "-o", "v"],
+        dir.path(),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains(r#"no validation case "flume" in the quick set"#),
+        "{err}"
+    );
+    assert!(
+        err.contains("bagnold, paper_film, dam_break, stream_on_wall"),
+        "{err}"
+    );
+}
+
 #[test]
 fn bench_prints_one_row_per_case_size_and_thread_count() {
     let dir = tempfile::tempdir().unwrap();

@@ -54,7 +54,7 @@ pub struct CellList {
     /// A periodic strip: (x₀, L), positions in [x₀, x₀ + L) and x wrapping around.
     period: Option<(Real, Real)>,
     /// For each occupied cell, the x shift to add to the particles of each of its three
-    /// neighbour ranges (±L across the period, else 0).
+    /// neighbour ranges (±L across the period, else 0); empty without a period.
     cell_shift: Vec<[Real; 3]>,
     /// For each sorted particle and each of its three ranges (a, b), bit k set when particle
     /// a + k is a neighbour ([`CellList::list_neighbours`]); a range longer than
@@ -204,7 +204,6 @@ impl CellList {
         self.cell_ranges.clear();
         self.cell_ranges.resize(cells, [(0, 0); 3]);
         self.cell_shift.clear();
-        self.cell_shift.resize(cells, [0.0; 3]);
         let columns = self.columns as i64;
         let (period, column_cells, cell_row, cell_column, cell_start) = (
             self.period,
@@ -213,29 +212,27 @@ impl CellList {
             &self.cell_column,
             &self.cell_start,
         );
+        // Across the period the neighbour column's particles are seen shifted by ∓L; fewer than
+        // three columns would meet one column twice, so then only the own column counts.
+        let wrap = |c: i64, dc: i64| -> Option<(i64, Real)> {
+            let cc = c + dc;
+            match period {
+                Some(_) if columns < 3 && dc != 0 => None,
+                Some((_, length)) if cc < 0 => Some((cc + columns, -length)),
+                Some((_, length)) if cc >= columns => Some((cc - columns, length)),
+                _ => Some((cc, 0.0)),
+            }
+        };
         self.cell_ranges
             .par_iter_mut()
-            .zip(self.cell_shift.par_iter_mut())
             .with_min_len(CHUNK)
             .enumerate()
-            .for_each(|(k, (ranges, shift))| {
+            .for_each(|(k, ranges)| {
                 let (c, row) = (cell_column[k] as i64, cell_row[k]);
                 for (slot, dc) in [-1i64, 0, 1].into_iter().enumerate() {
-                    let mut cc = c + dc;
-                    if let Some((_, length)) = period {
-                        // Across the period: the neighbour column's particles are seen shifted
-                        // by ∓L. Fewer than three columns would meet one column twice.
-                        if columns < 3 && dc != 0 {
-                            continue;
-                        }
-                        if cc < 0 {
-                            cc += columns;
-                            shift[slot] = -length;
-                        } else if cc >= columns {
-                            cc -= columns;
-                            shift[slot] = length;
-                        }
-                    }
+                    let Some((cc, _)) = wrap(c, dc) else {
+                        continue;
+                    };
                     if cc < 0 || cc >= columns {
                         continue;
                     }
@@ -249,7 +246,31 @@ impl CellList {
                     ranges[slot] = (cell_start[first], cell_start[last]);
                 }
             });
+        // The shifts exist only across a period (24 bytes a cell saved otherwise).
+        if period.is_some() {
+            self.cell_shift.resize(cells, [0.0; 3]);
+            self.cell_shift
+                .par_iter_mut()
+                .with_min_len(CHUNK)
+                .enumerate()
+                .for_each(|(k, shift)| {
+                    let c = cell_column[k] as i64;
+                    for (slot, dc) in [-1i64, 0, 1].into_iter().enumerate() {
+                        shift[slot] = wrap(c, dc).map_or(0.0, |(_, s)| s);
+                    }
+                });
+        }
         &self.order
+    }
+
+    /// The x shift (m) to add to the particles of range `slot` of occupied cell `cell`.
+    #[inline(always)]
+    fn shift(&self, cell: usize, slot: usize) -> Real {
+        if self.cell_shift.is_empty() {
+            0.0
+        } else {
+            self.cell_shift[cell][slot]
+        }
     }
 
     /// The three contiguous ranges of sorted particle indices that hold every neighbour of
@@ -274,7 +295,7 @@ impl CellList {
         for (slot, &(a, b)) in self.neighbour_ranges(i).iter().enumerate() {
             let a = a as usize;
             // xᵢ − (xⱼ + shift): a periodic image across the strip's ends.
-            let xi = Vec2::new(xi.x - self.cell_shift[cell][slot], xi.y);
+            let xi = Vec2::new(xi.x - self.shift(cell, slot), xi.y);
             for (k, xj) in x[a..b as usize].iter().enumerate() {
                 let r = xi - xj;
                 let r2 = r.norm_squared();
@@ -305,7 +326,8 @@ impl CellList {
                     let (a, b) = (a as usize, b as usize);
                     let mut bits = 0u32;
                     if b - a <= LISTED_RANGE {
-                        let (xi, zi) = (x[i].x - cell_shift[cell][slot], x[i].y);
+                        let shift = cell_shift.get(cell).map_or(0.0, |s| s[slot]);
+                        let (xi, zi) = (x[i].x - shift, x[i].y);
                         // Four candidates at a time, so that the compiler can pair them.
                         let chunks = x[a..b].chunks_exact(4);
                         let rest = chunks.remainder();
@@ -345,7 +367,7 @@ impl CellList {
         let marks = &self.listed[i];
         for (slot, &(a, b)) in self.neighbour_ranges(i).iter().enumerate() {
             let a = a as usize;
-            let xi = Vec2::new(xi.x - self.cell_shift[cell][slot], xi.y);
+            let xi = Vec2::new(xi.x - self.shift(cell, slot), xi.y);
             if b as usize - a <= LISTED_RANGE {
                 let mut bits = marks[slot];
                 while bits != 0 {
