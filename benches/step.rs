@@ -107,26 +107,10 @@ const STAGES: [(&str, Stage); 5] = [
     ("integration", Stage::Integration),
 ];
 
-fn bench_stages(c: &mut Criterion) {
-    for (name, text) in [("dam_break", DAM_BREAK), ("granular", GRANULAR)] {
-        let (pool, mut scene) = started(text, 2);
-        let n = scene.solver.particles().len() as u64;
-        let mut group = c.benchmark_group(format!("stage/{name}"));
-        group.throughput(Throughput::Elements(n));
-        group.sample_size(20);
-        for (stage_name, stage) in STAGES {
-            group.bench_function(format!("{stage_name}_{n}_particles_2_threads"), |b| {
-                b.iter(|| pool.install(|| scene.solver.run_stage(stage)))
-            });
-        }
-        group.finish();
-    }
-}
-
-fn bench_stages_flowing(c: &mut Criterion) {
-    let (pool, mut scene) = flowing_dam_break(2);
+/// Each stage of a step alone, on `scene` with the two threads of `pool`, as group `group`.
+fn bench_each_stage(c: &mut Criterion, group: &str, pool: &rayon::ThreadPool, scene: &mut Scene) {
     let n = scene.solver.particles().len() as u64;
-    let mut group = c.benchmark_group("stage_flowing/dam_break");
+    let mut group = c.benchmark_group(group);
     group.throughput(Throughput::Elements(n));
     group.sample_size(20);
     for (stage_name, stage) in STAGES {
@@ -135,6 +119,18 @@ fn bench_stages_flowing(c: &mut Criterion) {
         });
     }
     group.finish();
+}
+
+fn bench_stages(c: &mut Criterion) {
+    for (name, text) in [("dam_break", DAM_BREAK), ("granular", GRANULAR)] {
+        let (pool, mut scene) = started(text, 2);
+        bench_each_stage(c, &format!("stage/{name}"), &pool, &mut scene);
+    }
+}
+
+fn bench_stages_flowing(c: &mut Criterion) {
+    let (pool, mut scene) = flowing_dam_break(2);
+    bench_each_stage(c, "stage_flowing/dam_break", &pool, &mut scene);
 }
 
 criterion_group!(benches, bench_steps, bench_stages, bench_stages_flowing);
