@@ -869,13 +869,32 @@ impl Validator {
             })
             .collect();
         for (model, ran) in models.into_iter().zip(self.run_all(&runs)) {
-            let ran = ran?;
+            let options = format!("{}; {}", model.describe(), self.flume.describe());
+            // A run that stops is a failed row of its own; the other options still report.
+            let ran = match ran {
+                Ok(ran) => ran,
+                Err(e) => {
+                    self.checks.push(Check {
+                        case: "flume_options".into(),
+                        quantity: format!(
+                            "1 cm weir, {}: the run reaches its end",
+                            model.describe()
+                        ),
+                        reference: String::new(),
+                        result: e.to_string(),
+                        difference: String::new(),
+                        band: "runs".into(),
+                        pass: Some(false),
+                        options,
+                    });
+                    continue;
+                }
+            };
             let a = ran
                 .summary
                 .structures
                 .first()
                 .and_then(|s| s.assessment.clone());
-            let options = format!("{}; {}", model.describe(), self.flume.describe());
             let Some(a) = a else {
                 // No loaded time at the weir: the row says so rather than vanishing.
                 self.checks.push(Check {
