@@ -62,3 +62,37 @@ proptest! {
         );
     }
 }
+
+/// Every unordered pair (i < j, unsorted indices) the marked gather visits.
+fn pairs_listed(positions: &[Vec2], radius: f64) -> Vec<(usize, usize)> {
+    let mut cells = talus::sph::neighbours::CellList::default();
+    let order = cells.build(positions, radius).to_vec();
+    let sorted: Vec<Vec2> = order.iter().map(|&k| positions[k as usize]).collect();
+    cells.list_neighbours(&sorted, radius * radius);
+    let mut out = Vec::new();
+    for i in 0..sorted.len() {
+        cells.for_each_listed(i, &sorted, |j, _, _| {
+            let (p, q) = (order[i] as usize, order[j] as usize);
+            if p < q {
+                out.push((p, q));
+            }
+        });
+    }
+    out.sort_unstable();
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The neighbours marked as bits, and the filtered ranges of more than LISTED_RANGE
+    /// candidates (reached by the dense clouds at the larger radii), are the oracle's pairs.
+    #[test]
+    fn marked_gather_equals_brute_force_on_random_clouds(
+        points in prop::collection::vec((-1.0f64..1.0, -0.3f64..0.3), 1..400),
+        radius in 0.05f64..0.6,
+    ) {
+        let pos: Vec<Vec2> = points.iter().map(|&(x, z)| vec2(x, z)).collect();
+        prop_assert_eq!(pairs_listed(&pos, radius), pairs_brute_force(&pos, radius));
+    }
+}

@@ -266,11 +266,7 @@ impl CellList {
     /// The x shift (m) to add to the particles of range `slot` of occupied cell `cell`.
     #[inline(always)]
     fn shift(&self, cell: usize, slot: usize) -> Real {
-        if self.cell_shift.is_empty() {
-            0.0
-        } else {
-            self.cell_shift[cell][slot]
-        }
+        shift_of(&self.cell_shift, cell, slot)
     }
 
     /// The three contiguous ranges of sorted particle indices that hold every neighbour of
@@ -296,13 +292,7 @@ impl CellList {
             let a = a as usize;
             // xᵢ − (xⱼ + shift): a periodic image across the strip's ends.
             let xi = Vec2::new(xi.x - self.shift(cell, slot), xi.y);
-            for (k, xj) in x[a..b as usize].iter().enumerate() {
-                let r = xi - xj;
-                let r2 = r.norm_squared();
-                if r2 < radius2 && a + k != i {
-                    f(a + k, r, r2);
-                }
-            }
+            filter_range(x, a, b as usize, i, xi, radius2, &mut f);
         }
     }
 
@@ -326,8 +316,7 @@ impl CellList {
                     let (a, b) = (a as usize, b as usize);
                     let mut bits = 0u32;
                     if b - a <= LISTED_RANGE {
-                        let shift = cell_shift.get(cell).map_or(0.0, |s| s[slot]);
-                        let (xi, zi) = (x[i].x - shift, x[i].y);
+                        let (xi, zi) = (x[i].x - shift_of(cell_shift, cell, slot), x[i].y);
                         // Four candidates at a time, so that the compiler can pair them.
                         let chunks = x[a..b].chunks_exact(4);
                         let rest = chunks.remainder();
@@ -377,13 +366,7 @@ impl CellList {
                     f(j, r, r.norm_squared());
                 }
             } else {
-                for (k, xj) in x[a..b as usize].iter().enumerate() {
-                    let r = xi - xj;
-                    let r2 = r.norm_squared();
-                    if r2 < self.listed_radius2 && a + k != i {
-                        f(a + k, r, r2);
-                    }
-                }
+                filter_range(x, a, b as usize, i, xi, self.listed_radius2, &mut f);
             }
         }
     }
@@ -405,6 +388,33 @@ impl CellList {
             + self.particle_cell.capacity() * 4
             + self.cell_shift.capacity() * 24
             + self.listed.capacity() * 12
+    }
+}
+
+/// The x shift (m) of range `slot` of occupied cell `cell`: 0 without a period (no shifts kept).
+#[inline(always)]
+fn shift_of(cell_shift: &[[Real; 3]], cell: usize, slot: usize) -> Real {
+    cell_shift.get(cell).map_or(0.0, |s| s[slot])
+}
+
+/// The filtering gather over the candidates a..b of sorted particle i at (shifted) `xi`:
+/// `f(j, xᵢ − xⱼ, r²)` for each j ≠ i with r² < `radius2`.
+#[inline(always)]
+fn filter_range(
+    x: &[Vec2],
+    a: usize,
+    b: usize,
+    i: usize,
+    xi: Vec2,
+    radius2: Real,
+    f: &mut impl FnMut(usize, Vec2, Real),
+) {
+    for (k, xj) in x[a..b].iter().enumerate() {
+        let r = xi - xj;
+        let r2 = r.norm_squared();
+        if r2 < radius2 && a + k != i {
+            f(a + k, r, r2);
+        }
     }
 }
 
