@@ -119,13 +119,14 @@ enum Command {
         /// faster as one-thread runs side by side; results do not change).
         #[arg(long, default_value_t = 1)]
         jobs: usize,
-        /// Particle spacing of the flume cases (m). Default 0.0025 (Table 1: 0.0015).
+        /// Particle spacing of the flume cases (m). Default 0.0015 (Table 1).
         #[arg(long)]
         flume_dx: Option<f64>,
-        /// Speed of sound of the flume cases (m/s). Default 30 (Table 1: 20).
+        /// Speed of sound of the flume cases (m/s). Default 20 (Table 1); the frictionless bed's
+        /// run raises it to ten times its stream's free-fall speed at the weir.
         #[arg(long)]
         flume_sound_speed: Option<f64>,
-        /// numerics.viscous_step of the flume cases: limit_step (default) or cap_viscosity.
+        /// numerics.viscous_step of the flume cases: cap_viscosity (default) or limit_step.
         #[arg(long)]
         flume_viscous_step: Option<String>,
     },

@@ -332,6 +332,8 @@ struct StationPlan {
     times: Vec<Real>,
     next: usize,
     window: Option<[Real; 2]>,
+    /// Half the strip's width along x (m).
+    half_width: Real,
     sums: ProfileSums,
 }
 
@@ -465,6 +467,7 @@ impl Observers {
                 times: st.times.clone(),
                 next: 0,
                 window: st.window,
+                half_width: st.half_width.unwrap_or(solver.numerics().dx),
                 sums: ProfileSums::default(),
             })
             .collect();
@@ -474,7 +477,7 @@ impl Observers {
             Some(TableWriter::create(
                 &dir.join("velocity_profiles.csv"),
                 "talus velocity profiles normal to the bed at stations",
-                &["each profile: the material particles within one spacing of the station's chainage, in layers one spacing thick from the bed up; a layer's velocity is the mass-weighted mean of its particles' (over every output time of a window, for a window profile)".to_string()],
+                &["each profile: every particle within the station's half width (default one spacing) of its chainage along x (splashes too: `fill` says how dense a layer is), in layers one spacing thick from the bed up; a layer's velocity is the mass-weighted mean of its particles' (over every output time of a window, for a window profile)".to_string()],
                 &[
                     ("station".into(), "station name".into()),
                     ("s_m".into(), "station chainage (m)".into()),
@@ -484,6 +487,7 @@ impl Observers {
                     ("u_along_m_s".into(), "mean velocity along the bed, downhill positive (m/s)".into()),
                     ("u_normal_m_s".into(), "mean velocity normal to the bed, away from it positive (m/s)".into()),
                     ("samples".into(), "particle samples in the layer".into()),
+                    ("fill".into(), "mean mass in the layer per instant over ρ₀ times the layer's area (the strip's width along x by one spacing normal to the bed): 1 for a full layer at rest density; Σ fill × spacing is the depth at rest density".into()),
                 ],
             )?)
         };
@@ -569,7 +573,7 @@ impl Observers {
         for st in &mut self.stations {
             while st.next < st.times.len() && t >= st.times[st.next] - 1e-9 {
                 st.next += 1;
-                let layers = profile_at(solver, st.s);
+                let layers = profile_at(solver, st.s, st.half_width);
                 if let Some(w) = self.profiles.as_mut() {
                     write_profile(w, &st.name, st.s, t, t, &layers)?;
                 }
@@ -578,7 +582,7 @@ impl Observers {
                 && t >= a - 1e-9
                 && t <= b + 1e-9
             {
-                st.sums.add(solver, st.s);
+                st.sums.add(solver, st.s, st.half_width);
             }
         }
         Ok(r)
@@ -617,6 +621,7 @@ fn write_profile(
             l.u_along.to_string(),
             l.u_normal.to_string(),
             l.samples.to_string(),
+            l.fill.to_string(),
         ])?;
     }
     Ok(())

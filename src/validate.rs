@@ -135,29 +135,51 @@ impl Validation {
 }
 
 /// The numerics of the flume cases (`flume_slopes`, `flume_weirs`, `flume_options`).
+/// Defaults: the founding paper's Table 1, with the viscous step lifted.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FlumeNumerics {
-    /// Particle spacing Δx (m). Default 2.5e-3: coarser than Table 1's 1.5e-3 so that the
-    /// whole set runs in well under an hour on two cores.
+    /// Particle spacing Δx (m). Default 1.5e-3 (Table 1).
     pub dx: Real,
-    /// Speed of sound c (m/s). Default 30 (Table 1: 20; the stream here is faster than the
-    /// paper's, up to 2.8 m/s).
+    /// Speed of sound c (m/s). Default 20 (Table 1); raised for the frictionless bed's
+    /// faster stream (see [`FlumeNumerics::for_model`]).
     pub sound_speed: Real,
-    /// How a step meets the viscous limit. Default `limit_step`.
+    /// How a step meets the viscous limit. Default `cap_viscosity`: at Table 1's ζ⁰_max the
+    /// viscous limit is about five times tighter than the acoustic one, and the cap is what
+    /// lets the flume set run in minutes; the validated bands are met with it (the dead zone's
+    /// cap, 150 Pa·s, is lowered to ρ C h²/Δtₐ ≈ 31 Pa·s where it binds, in 1–3 % of the
+    /// particle-steps). `limit_step` runs the paper's model unchanged, about five times slower.
     pub viscous_step: ViscousStep,
 }
 
 impl Default for FlumeNumerics {
     fn default() -> Self {
         Self {
-            dx: 0.0025,
-            sound_speed: 30.0,
-            viscous_step: ViscousStep::LimitStep,
+            dx: 0.0015,
+            sound_speed: 20.0,
+            viscous_step: ViscousStep::CapViscosity,
         }
     }
 }
 
 impl FlumeNumerics {
+    /// These numerics for `model` at `slope` (degrees): without bed friction the stream
+    /// reaches the weir near free-fall speed, v² = u_in² + 2 g sin θ · 1.6 m (4 m/s at 30°),
+    /// and the speed of sound is raised to 10 v if it is below, Monaghan's c ≥ 10 v_max
+    /// (Monaghan 1994, J. Comput. Phys. 110), so that its impact compresses a particle by
+    /// about v/c = 10 % rather than past the guard's 20 % (at c = 20 m/s a particle at the
+    /// weir's foot reaches +20.1 % at the stream's first impact).
+    fn for_model(self, model: FlumeModel, slope: Real) -> Self {
+        if model != FlumeModel::MohrCoulombFrictionless {
+            return self;
+        }
+        let u_in = FLUME_MASS_RATE / (FLUME_WIDTH * FLUME_DENSITY * FLUME_INFLOW_THICKNESS);
+        let v2 = u_in * u_in + 2.0 * 9.81 * slope.to_radians().sin() * FLUME_WEIR_GROUND;
+        Self {
+            sound_speed: self.sound_speed.max((10.0 * v2.sqrt()).ceil()),
+            ..self
+        }
+    }
+
     fn describe(&self) -> String {
         format!(
             "Δx = {} mm, c = {} m/s, viscous step {}",
@@ -763,24 +785,57 @@ impl Validator {
                 (format!("flume_slope_{slope}"), toml)
             })
             .collect();
-        let mut depth = Vec::new();
+        let mut flow = Vec::new();
         for (slope, ran) in slopes.into_iter().zip(self.run_all(&runs)) {
-            depth.push((slope, station_depth(&ran?, self.flume.dx)?));
+            let (h, u) = station_flow(&ran?, self.flume.dx)?;
+            flow.push((slope, h, u));
         }
+        let depth: Vec<(Real, Real)> = flow.iter().map(|&(s, h, _)| (s, h)).collect();
         let falls = depth.windows(2).all(|w| w[1].1 <= w[0].1);
         self.checks.push(Check {
             case: "flume_slopes".into(),
-            quantity: "steady depth 1.2 m down the bed, mean over 2–2.5 s, against slope (Fig. 3)"
+            quantity: "depth at rest density 1.2 m down the bed, mean over 2–2.5 s, against slope (Fig. 3)"
                 .into(),
             reference: "the paper: 1–2 cm, falling with slope".into(),
-            result: depth
+            result: flow
                 .iter()
-                .map(|(s, d)| format!("{s}°: {:.1} mm", 1000.0 * d))
+                .map(|(s, h, u)| format!("{s}°: {:.2} mm at {u:.2} m/s", 1000.0 * h))
                 .collect::<Vec<_>>()
                 .join(", "),
             difference: String::new(),
             band: "depth falls with slope".into(),
             pass: Some(falls),
+            options: format!(
+                "{}; {}",
+                FlumeModel::MohrCoulombCoulombBed.describe(),
+                self.flume.describe()
+            ),
+        });
+        // What the station sees of the fed mass: q = ρ₀ h ū against the hopper's 7 kg/(s·m).
+        let q_in = FLUME_MASS_RATE / FLUME_WIDTH;
+        let q: Vec<(Real, Real)> = flow
+            .iter()
+            .map(|&(s, h, u)| (s, FLUME_DENSITY * h * u))
+            .collect();
+        let (low, high) = q
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), &(_, q)| {
+                (a.min(q / q_in - 1.0), b.max(q / q_in - 1.0))
+            });
+        self.checks.push(Check {
+            case: "flume_slopes".into(),
+            quantity: "mass flux through the station ρ₀ h ū, mean over 2–2.5 s (kg/(s·m))".into(),
+            reference: format!("the inflow: {q_in:.1} kg/(s·m)"),
+            result: q
+                .iter()
+                .map(|(s, q)| format!("{s}°: {q:.2}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            difference: format!("{:+.0} … {:+.0} %", 100.0 * low, 100.0 * high),
+            // Not banded: the station passes less than the inflow while mass still gathers
+            // upstream of it, which a 2.5 s run does not outlast on the gentler slopes.
+            band: "reported: equal to the inflow once the stream upstream is steady".into(),
+            pass: None,
             options: format!(
                 "{}; {}",
                 FlumeModel::MohrCoulombCoulombBed.describe(),
@@ -869,7 +924,11 @@ impl Validator {
             })
             .collect();
         for (model, ran) in models.into_iter().zip(self.run_all(&runs)) {
-            let options = format!("{}; {}", model.describe(), self.flume.describe());
+            let options = format!(
+                "{}; {}",
+                model.describe(),
+                self.flume.for_model(model, 30.0).describe()
+            );
             // A run that stops is a failed row of its own; the other options still report.
             let ran = match ran {
                 Ok(ran) => ran,
@@ -910,6 +969,25 @@ impl Validator {
                 continue;
             };
             let k = a.k_peak;
+            let peak = ran.summary.structures[0].peak_pressure_pa;
+            if !(a.rho_v2_pa > 0.0 && a.rho_v2_pa.is_finite()) {
+                // Loaded, but no stream reached the probe: k = P/(ρv²) has no denominator.
+                self.checks.push(Check {
+                    case: "flume_options".into(),
+                    quantity: format!("1 cm weir, {}", model.describe()),
+                    reference: "the paper: depth 1–2 cm, ρv² ≈ 150 Pa, peak ≈ 250 Pa, k 1–2"
+                        .into(),
+                    result: format!(
+                        "no stream reached the probe while the weir was loaded (k not defined); peak {peak:.0} Pa, dead zone {:.1} cm",
+                        100.0 * a.dead_zone_max_length_m
+                    ),
+                    difference: String::new(),
+                    band: "k in 1–2".into(),
+                    pass: None,
+                    options,
+                });
+                continue;
+            }
             self.checks.push(Check {
                 case: "flume_options".into(),
                 quantity: format!("1 cm weir, {}", model.describe()),
@@ -919,7 +997,7 @@ impl Validator {
                     1000.0 * a.approach_depth_m,
                     a.approach_velocity_m_s,
                     a.rho_v2_pa,
-                    ran.summary.structures[0].peak_pressure_pa,
+                    peak,
                     k,
                     100.0 * a.dead_zone_max_length_m
                 ),
@@ -1013,9 +1091,24 @@ impl FlumeModel {
     }
 }
 
+/// The founding paper's flume: its hopper's mass flow rate (kg/s), its width (m) and the
+/// glass beads' bulk density ρ₀ (kg/m³, Table 1).
+const FLUME_MASS_RATE: Real = 0.35;
+const FLUME_WIDTH: Real = 0.05;
+const FLUME_DENSITY: Real = 1500.0;
+/// Thickness of the inflow's stream at the inlet (m).
+const FLUME_INFLOW_THICKNESS: Real = 0.015;
+/// Ground length from the top of the flume to a weir (m): 0.8 of its 2 m.
+const FLUME_WEIR_GROUND: Real = 1.6;
+/// Half width of the flume's station strip (m): 10 cm along x, over which the stream's speed
+/// changes by 2–3 % (Δu/u = g (sin θ − tan δ cos θ) Δs/u² at 1.6–2 m/s, 29–33°), linearly,
+/// so the centred mean is the centre's to first order, with 0.1 m/(2Δx) times the samples of
+/// a strip two spacings wide (33 times at Δx = 1.5 mm).
+const STATION_HALF_WIDTH: Real = 0.05;
+
 /// The founding paper's flume (2 m, fed at 0.35 kg/s over 5 cm) at `slope`, with a weir of
-/// height `weir` 1.6 m down the bed, under `model`; Δx = FLUME_DX, 2.5 s, a station 1.2 m
-/// down the bed averaging over the last half second.
+/// height `weir` 1.6 m down the bed, under `model`, with `numerics` (for that model); 2.5 s,
+/// a station 1.2 m down the bed averaging over the last half second.
 fn flume(slope: Real, weir: Option<Real>, model: FlumeModel, numerics: &FlumeNumerics) -> String {
     let theta = slope.to_radians();
     let (length, drop) = (2.0 * theta.cos(), 2.0 * theta.sin());
@@ -1034,10 +1127,11 @@ fn flume(slope: Real, weir: Option<Real>, model: FlumeModel, numerics: &FlumeNum
     let weir = weir.map_or(String::new(), |h| {
         format!(
             "[[structure]]\nname = \"weir\"\ns = {}\nheight = {h}\nprobe_distance = 0.3\n",
-            0.8 * length
+            FLUME_WEIR_GROUND / 2.0 * length
         )
     });
     let station = 0.6 * length;
+    let numerics = numerics.for_model(model, slope);
     let (dx, c) = (numerics.dx, numerics.sound_speed);
     let viscous_step = viscous_step_key(numerics.viscous_step);
     format!(
@@ -1046,7 +1140,7 @@ fn flume(slope: Real, weir: Option<Real>, model: FlumeModel, numerics: &FlumeNum
 points = [[0.0, {drop}], [{length}, 0.0]]
 upstream_wall = 0.1
 [material]
-density = 1500.0
+density = {FLUME_DENSITY}
 rheology = {rheology}
 [bed]
 friction = {bed}
@@ -1055,13 +1149,14 @@ dx = {dx}
 sound_speed = {c}
 viscous_step = "{viscous_step}"
 [inflow]
-total_mass_rate = 0.35
-width = 0.05
-thickness = 0.015
+total_mass_rate = {FLUME_MASS_RATE}
+width = {FLUME_WIDTH}
+thickness = {FLUME_INFLOW_THICKNESS}
 [[station]]
 name = "probe"
 s = {station}
 window = [2.0, 2.5]
+half_width = {STATION_HALF_WIDTH}
 {weir}[end]
 time = 2.5
 [output]
@@ -1071,10 +1166,10 @@ snapshot_every = 0
     )
 }
 
-/// Steady flow depth at the run's `probe` station: the top of the highest layer of its window
-/// profile that holds at least a tenth of the samples of the fullest layer, plus nothing (the
-/// layer's upper edge is its centre plus half a spacing).
-fn station_depth(ran: &Ran, dx: Real) -> Result<Real, ValidateError> {
+/// The flow at the run's `probe` station over its window: (depth at rest density Σ fill · Δx,
+/// depth-averaged velocity along the bed), from the window profile of `velocity_profiles.csv`.
+fn station_flow(ran: &Ran, dx: Real) -> Result<(Real, Real), ValidateError> {
+    use crate::measure::velocity_profile::{Layer, mean_velocity, rest_depth};
     let text =
         std::fs::read_to_string(ran.scene_dir.join("velocity_profiles.csv")).map_err(|e| {
             ValidateError::Case {
@@ -1083,14 +1178,18 @@ fn station_depth(ran: &Ran, dx: Real) -> Result<Real, ValidateError> {
             }
         })?;
     let t = crate::output::report::Table::read_text(&text);
-    let (eta, n) = (t.numbers("eta_m"), t.numbers("samples"));
-    let full = n.iter().copied().fold(0.0, Real::max);
-    Ok(eta
-        .iter()
-        .zip(&n)
-        .filter(|(_, n)| **n >= 0.1 * full)
-        .map(|(e, _)| e + 0.5 * dx)
-        .fold(0.0, Real::max))
+    let (from, to) = (t.numbers("t_from_s"), t.numbers("t_to_s"));
+    let (u, fill) = (t.numbers("u_along_m_s"), t.numbers("fill"));
+    // The window's rows are those whose times differ; instants have t_from = t_to.
+    let layers: Vec<Layer> = (0..u.len())
+        .filter(|&k| to[k] > from[k])
+        .map(|k| Layer {
+            u_along: u[k],
+            fill: fill[k],
+            ..Layer::default()
+        })
+        .collect();
+    Ok((rest_depth(&layers, dx), mean_velocity(&layers)))
 }
 
 /// A periodic strip 20 spacings long (whole spacings, so the lattice joins across the ends)

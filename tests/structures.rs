@@ -124,3 +124,50 @@ fn a_run_ends_once_the_flow_is_steady() {
     );
     assert!(s.particles.outflow_downstream > 0);
 }
+
+#[test]
+fn a_station_on_a_slope_weighs_the_block_under_it_layer_by_layer() {
+    // A block 5 cm thick (ten layers) at rest on a 20° bed, as released; a station in its
+    // middle 30 cm wide. The strip holds 2·0.15/(Δx cos θ) = 63.9 particle columns of each
+    // layer, give or take one, so each layer's fill is 1 within 1/63.9 = 1.6 %, and so is the
+    // depth at rest density against the thickness. Measuring heights from z_bed(s) instead of
+    // the bed under each particle would smear the layers over 5.5 cm of bed height; leaving out
+    // the strip's 1/cos θ would make every fill 6.4 % too large.
+    let theta: f64 = 20f64.to_radians();
+    let toml = format!(
+        r#"[terrain]
+points = [[0.0, 1.0], [1.0, {z1}]]
+[material]
+density = 1500.0
+rheology = {{ kind = "mohr_coulomb", friction_angle = 27.0 }}
+[numerics]
+dx = 0.005
+sound_speed = 20.0
+[[release]]
+s_start = 0.2
+s_end = 0.8
+thickness = 0.05
+[end]
+time = 1.0
+"#,
+        z1 = 1.0 - theta.tan()
+    );
+    let scene = common::scene(&toml);
+    let (dx, half_width) = (0.005, 0.15);
+    let layers = talus::measure::velocity_profile::profile_at(&scene.solver, 0.5, half_width);
+    let band = dx * theta.cos() / (2.0 * half_width);
+    assert_eq!(layers.len(), 10, "{layers:?}");
+    for (k, l) in layers.iter().enumerate() {
+        assert!(
+            ((k as f64 + 0.5) * dx - l.eta).abs() < 1e-12,
+            "layer {k} at {}",
+            l.eta
+        );
+        assert!((l.fill - 1.0).abs() <= band, "layer {k}: fill {}", l.fill);
+    }
+    let depth = talus::measure::velocity_profile::rest_depth(&layers, dx);
+    assert!(
+        (depth - 0.05).abs() <= band * 0.05,
+        "depth at rest density {depth} m against 0.05 m"
+    );
+}

@@ -1,11 +1,15 @@
 //! The flow in a thin column normal to the bed at one chainage: what a probe or a station
 //! sees.
 //!
-//! The column holds the material particles (at least [`MATERIAL_NEIGHBOURS`] neighbours
-//! within 2h) whose chainage lies within one particle spacing of s (a strip two spacings wide,
-//! so that every particle layer has a particle in it at every instant). Each particle's height
-//! above the bed is measured normal to the bed, η = (z − z_bed(s)) cos θ, and its velocity is
-//! split along the bed (downhill positive) and normal to it.
+//! The column holds the particles whose chainage lies within a half width of s (a probe's is
+//! one particle spacing: a strip two spacings wide, so that every particle layer has a
+//! particle in it at every instant; a station's can be wider): all of them for a station, which measures the mass that passes, or only the
+//! material ones (at least [`MATERIAL_NEIGHBOURS`] neighbours within 2h) for a probe, whose
+//! depth is its highest particle and must not be set by one splash. Each particle's height
+//! above the bed is measured normal to the bed from the bed below the particle itself,
+//! η = (z − z_bed(x)) cos θ with θ the slope at s, so that on a straight bed a bed-parallel
+//! layer has one η across the strip; its velocity is split along the bed (downhill positive)
+//! and normal to it.
 
 use super::flow::MATERIAL_NEIGHBOURS;
 use crate::math::{Real, Vec2};
@@ -26,12 +30,20 @@ pub struct ColumnParticle {
     pub m: Real,
 }
 
-/// The material in the column at chainage `s`, lowest first. Reads the solver only.
-pub fn column_at(solver: &Solver, s: Real) -> Vec<ColumnParticle> {
+/// Which particles of the strip a column holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Held {
+    /// Every particle.
+    All,
+    /// Material particles only: at least [`MATERIAL_NEIGHBOURS`] neighbours within 2h.
+    Material,
+}
+
+/// The particles `held` in the column at chainage `s`, lowest first. Reads the solver only.
+pub fn column_at(solver: &Solver, s: Real, half_width: Real, held: Held) -> Vec<ColumnParticle> {
     let p = solver.particles();
     let rates = solver.rates();
     let profile = solver.walls().profile();
-    let dx = solver.numerics().dx;
     let Some(z_bed) = profile.z_at(s) else {
         return Vec::new();
     };
@@ -41,13 +53,19 @@ pub fn column_at(solver: &Solver, s: Real) -> Vec<ColumnParticle> {
     let normal = Vec2::new(theta.sin(), theta.cos());
     let mut out: Vec<ColumnParticle> = (0..p.len())
         .filter(|&i| {
-            (p.x[i].x - s).abs() <= dx
-                && rates
-                    .get(i)
-                    .is_some_and(|r| r.neighbours >= MATERIAL_NEIGHBOURS)
+            (p.x[i].x - s).abs() <= half_width
+                && (held == Held::All
+                    || rates
+                        .get(i)
+                        .is_some_and(|r| r.neighbours >= MATERIAL_NEIGHBOURS))
         })
         .map(|i| ColumnParticle {
-            eta: (p.x[i].y - z_bed) * theta.cos(),
+            // Past an end of the profile the bed is continued along the slope at s.
+            eta: (p.x[i].y
+                - profile
+                    .z_at(p.x[i].x)
+                    .unwrap_or(z_bed - (p.x[i].x - s) * theta.tan()))
+                * theta.cos(),
             u_along: p.u[i].dot(&along),
             u_normal: p.u[i].dot(&normal),
             rho: p.rho[i],
@@ -75,7 +93,7 @@ pub struct ApproachFlow {
 
 /// The approaching flow in the column at `s`.
 pub fn approach_flow(solver: &Solver, s: Real) -> ApproachFlow {
-    let col = column_at(solver, s);
+    let col = column_at(solver, s, solver.numerics().dx, Held::Material);
     let Some(top) = col.last() else {
         return ApproachFlow::default();
     };

@@ -214,6 +214,12 @@ pub struct Station {
     /// Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub window: Option<[Real; 2]>,
+    /// Half the width along x of the strip the station measures, |x − s| ≤ half_width (m).
+    /// Default: one particle spacing Δx, the narrowest strip that holds a particle of every
+    /// layer at every instant. A wider strip averages more particles (steadier depths and
+    /// fills) where the flow is uniform along the bed over its width.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_width: Option<Real>,
 }
 
 /// Reference values (exact or experimental) of the headline results (`[reference]`).
@@ -487,6 +493,9 @@ impl Scenario {
                 return Err(format!(
                     "{key}.window = [{a}, {b}]: expected [t0, t1] with 0 ≤ t0 < t1 (s)"
                 ));
+            }
+            if let Some(w) = st.half_width {
+                positive(&format!("{key}.half_width"), w)?;
             }
             if st.times.is_empty() && st.window.is_none() {
                 return Err(format!(
