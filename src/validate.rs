@@ -12,6 +12,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::math::Real;
+use crate::measure::velocity_profile::{Layer, mean_velocity, rest_depth};
 use crate::output::OutputError;
 use crate::output::plot::{Chart, Series};
 use crate::run::{RunOptions, run_scene};
@@ -968,6 +969,9 @@ impl Validator {
                 });
                 continue;
             };
+            if model == FlumeModel::MohrCoulombCoulombBed {
+                self.weir_profile_and_pressure(&ran, &options, a.rest_speed_m_s)?;
+            }
             let k = a.k_peak;
             let peak = ran.summary.structures[0].peak_pressure_pa;
             if !(a.rho_v2_pa > 0.0 && a.rho_v2_pa.is_finite()) {
@@ -1008,6 +1012,116 @@ impl Validator {
             });
         }
         Ok(())
+    }
+
+    /// The 1 cm weir's Fig. 6 (the velocity profile 1 cm upstream of its face: a near-rest
+    /// layer, a sheared layer, a plug) and Fig. 7 (the maximum face pressure against time: a
+    /// peak, then a lower plateau), from one run.
+    fn weir_profile_and_pressure(
+        &mut self,
+        ran: &Ran,
+        options: &str,
+        rest_speed: Real,
+    ) -> Result<(), ValidateError> {
+        let dx = self.flume.dx;
+        let layers = window_layers(ran, BEFORE_WEIR)?;
+        let three = ThreeLayers::of(&layers, dx, rest_speed);
+        let [w0, w1] = FLUME_WINDOW;
+        self.checks.push(Check {
+            case: "flume_options".into(),
+            quantity: format!(
+                "1 cm weir: velocity profile 1 cm upstream of the face, mean over {w0}–{w1} s (Fig. 6)"
+            ),
+            reference: "the paper: a near-rest layer (≈ 0.05 m/s), a sheared layer, a plug ≈ 6 mm"
+                .into(),
+            result: format!(
+                "near rest (u ≤ {rest_speed} m/s) {:.1} mm, sheared {:.1} mm, plug (within 10 % of {:.2} m/s) {:.1} mm; {} layers of fill ≥ {FLOWING_FILL}, {} sparser above",
+                1000.0 * three.rest,
+                1000.0 * three.sheared,
+                three.u_top,
+                1000.0 * three.plug,
+                layers.iter().filter(|l| l.fill >= FLOWING_FILL).count(),
+                layers.iter().filter(|l| l.fill < FLOWING_FILL).count(),
+            ),
+            difference: format!("plug {:+.1} mm", 1000.0 * three.plug - 6.0),
+            band: "all three layers, the plug at least 2 Δx".into(),
+            pass: Some(three.rest > 0.0 && three.sheared > 0.0 && three.plug >= 2.0 * dx - 1e-12),
+            options: options.to_string(),
+        });
+        let mut chart = Chart::new(
+            "1 cm weir: velocity 1 cm upstream of the face",
+            "velocity along the bed u (m/s)",
+            "height above the bed η (m)",
+        );
+        chart.series.push(Series::line(
+            "talus, every layer",
+            layers.iter().map(|l| (l.u_along, l.eta)).collect(),
+        ));
+        chart.series.push(Series::dashed(
+            format!("talus, layers of fill ≥ {FLOWING_FILL}"),
+            layers
+                .iter()
+                .filter(|l| l.fill >= FLOWING_FILL)
+                .map(|l| (l.u_along, l.eta))
+                .collect(),
+        ));
+        self.figure(
+            "weir_velocity_profile",
+            "Velocity profile before the 1 cm weir (Fig. 6)",
+            &chart,
+        )?;
+
+        // Fig. 7: the peak against the plateau's own scatter. Over the ~150 loaded samples
+        // before the window, stationary Gaussian noise would exceed its mean by 4σ with
+        // probability about 150 × 3.2e-5 = 0.5 %: a peak beyond 4σ is the impact's, not noise.
+        let path = ran.scene_dir.join("structures.csv");
+        let text = std::fs::read_to_string(&path).map_err(|e| ValidateError::Case {
+            case: "flume_options".into(),
+            message: format!("{}: {e}", path.display()),
+        })?;
+        let pmax = crate::output::report::Table::read_text(&text).pairs("t_s", "w1_pmax_Pa");
+        let (t_peak, peak) = pmax
+            .iter()
+            .copied()
+            .fold((Real::NAN, Real::NEG_INFINITY), |a, b| {
+                if b.1 > a.1 { b } else { a }
+            });
+        let arrival = pmax.iter().find(|p| p.1 > 0.0).map_or(Real::NAN, |p| p.0);
+        let plateau: Vec<Real> = pmax
+            .iter()
+            .filter(|p| p.0 >= w0 && p.0 <= w1)
+            .map(|p| p.1)
+            .collect();
+        let n = plateau.len().max(1) as Real;
+        let mean = plateau.iter().sum::<Real>() / n;
+        let sd = (plateau.iter().map(|p| (p - mean).powi(2)).sum::<Real>() / n).sqrt();
+        self.checks.push(Check {
+            case: "flume_options".into(),
+            quantity: "1 cm weir: maximum face pressure against time (Fig. 7)".into(),
+            reference: "the paper: a peak (≈ 250 Pa), then a lower plateau".into(),
+            result: format!(
+                "stream arrives {arrival:.2} s; peak {peak:.0} Pa at {t_peak:.2} s; plateau over {w0}–{w1} s {mean:.0} ± {sd:.0} Pa ({:.0} % of the peak)",
+                100.0 * mean / peak
+            ),
+            difference: format!("peak {:+.1} σ above the plateau", (peak - mean) / sd),
+            band: format!("the peak before {w0} s and more than 4σ above the plateau"),
+            pass: Some(t_peak < w0 && peak > mean + 4.0 * sd),
+            options: options.to_string(),
+        });
+        let mut chart = Chart::new(
+            "1 cm weir: maximum face pressure",
+            "time t (s)",
+            "maximum pressure on the face (Pa)",
+        );
+        chart.series.push(Series::line("talus", pmax));
+        chart
+            .series
+            .push(Series::dashed("plateau mean", vec![(w0, mean), (w1, mean)]));
+        self.figure(
+            "weir_pressure_vs_time",
+            "Maximum face pressure against time (Fig. 7)",
+            &chart,
+        )
     }
 
     fn write_report(&self, command: &str) -> Result<PathBuf, ValidateError> {
@@ -1105,6 +1219,16 @@ const FLUME_WEIR_GROUND: Real = 1.6;
 /// so the centred mean is the centre's to first order, with 0.1 m/(2Δx) times the samples of
 /// a strip two spacings wide (33 times at Δx = 1.5 mm).
 const STATION_HALF_WIDTH: Real = 0.05;
+/// The station 1 cm upstream of a weir's face (Fig. 6), 5 mm either side: inside the 1 cm
+/// weir's dead zone (2–4 cm long), and wide enough that a layer at rest holds about seven
+/// particles rather than one to three (its fill then comes in steps of 15 %, not 43 %).
+const BEFORE_WEIR: &str = "before the weir";
+const BEFORE_WEIR_HALF_WIDTH: Real = 0.005;
+/// A layer of a profile holding at least this fill (a tenth of a full layer's mass) is part of
+/// the flow; sparser layers are splashes above it.
+const FLOWING_FILL: Real = 0.1;
+/// The window over which the flume's profiles and the pressure plateau are averaged (s).
+const FLUME_WINDOW: [Real; 2] = [2.0, 2.5];
 
 /// The founding paper's flume (2 m, fed at 0.35 kg/s over 5 cm) at `slope`, with a weir of
 /// height `weir` 1.6 m down the bed, under `model`, with `numerics` (for that model); 2.5 s,
@@ -1124,16 +1248,21 @@ fn flume(slope: Real, weir: Option<Real>, model: FlumeModel, numerics: &FlumeNum
         FlumeModel::MohrCoulombSideWalls | FlumeModel::MuISideWalls => "[channel]\nwidth = 0.05\n",
         _ => "",
     };
+    // With a weir, a second station 1 cm upstream of its face: the paper's Fig. 6.
     let weir = weir.map_or(String::new(), |h| {
+        let face = FLUME_WEIR_GROUND / 2.0 * length;
         format!(
-            "[[structure]]\nname = \"weir\"\ns = {}\nheight = {h}\nprobe_distance = 0.3\n",
-            FLUME_WEIR_GROUND / 2.0 * length
+            "[[structure]]\nname = \"weir\"\ns = {face}\nheight = {h}\nprobe_distance = 0.3\n[[station]]\nname = \"{BEFORE_WEIR}\"\ns = {}\nwindow = [{}, {}]\nhalf_width = {BEFORE_WEIR_HALF_WIDTH}\n",
+            face - 0.01,
+            FLUME_WINDOW[0],
+            FLUME_WINDOW[1]
         )
     });
     let station = 0.6 * length;
     let numerics = numerics.for_model(model, slope);
     let (dx, c) = (numerics.dx, numerics.sound_speed);
     let viscous_step = viscous_step_key(numerics.viscous_step);
+    let [w0, w1] = FLUME_WINDOW;
     format!(
         r#"title = "Lachamp et al. (2002) flume, {slope} degrees"
 [terrain]
@@ -1155,7 +1284,7 @@ thickness = {FLUME_INFLOW_THICKNESS}
 [[station]]
 name = "probe"
 s = {station}
-window = [2.0, 2.5]
+window = [{w0}, {w1}]
 half_width = {STATION_HALF_WIDTH}
 {weir}[end]
 time = 2.5
@@ -1166,30 +1295,80 @@ snapshot_every = 0
     )
 }
 
-/// The flow at the run's `probe` station over its window: (depth at rest density Σ fill · Δx,
-/// depth-averaged velocity along the bed), from the window profile of `velocity_profiles.csv`.
-fn station_flow(ran: &Ran, dx: Real) -> Result<(Real, Real), ValidateError> {
-    use crate::measure::velocity_profile::{Layer, mean_velocity, rest_depth};
-    let text =
-        std::fs::read_to_string(ran.scene_dir.join("velocity_profiles.csv")).map_err(|e| {
-            ValidateError::Case {
-                case: "flume_slopes".into(),
-                message: e.to_string(),
-            }
-        })?;
+/// The window profile of station `name` in the run's `velocity_profiles.csv`, lowest first.
+fn window_layers(ran: &Ran, name: &str) -> Result<Vec<Layer>, ValidateError> {
+    let path = ran.scene_dir.join("velocity_profiles.csv");
+    let text = std::fs::read_to_string(&path).map_err(|e| ValidateError::Case {
+        case: "flume".into(),
+        message: format!("{}: {e}", path.display()),
+    })?;
     let t = crate::output::report::Table::read_text(&text);
+    let station = t.column("station").map_or(Vec::new(), |k| {
+        t.rows.iter().map(|r| r[k].clone()).collect::<Vec<_>>()
+    });
     let (from, to) = (t.numbers("t_from_s"), t.numbers("t_to_s"));
-    let (u, fill) = (t.numbers("u_along_m_s"), t.numbers("fill"));
+    let (eta, u, fill) = (
+        t.numbers("eta_m"),
+        t.numbers("u_along_m_s"),
+        t.numbers("fill"),
+    );
     // The window's rows are those whose times differ; instants have t_from = t_to.
-    let layers: Vec<Layer> = (0..u.len())
-        .filter(|&k| to[k] > from[k])
+    Ok((0..u.len())
+        .filter(|&k| to[k] > from[k] && station[k] == name)
         .map(|k| Layer {
+            eta: eta[k],
             u_along: u[k],
             fill: fill[k],
             ..Layer::default()
         })
-        .collect();
+        .collect())
+}
+
+/// The flow at the run's `probe` station over its window: (depth at rest density Σ fill · Δx,
+/// depth-averaged velocity along the bed).
+fn station_flow(ran: &Ran, dx: Real) -> Result<(Real, Real), ValidateError> {
+    let layers = window_layers(ran, "probe")?;
     Ok((rest_depth(&layers, dx), mean_velocity(&layers)))
+}
+
+/// The three layers of the paper's Fig. 6 in a window profile, read off its flowing layers
+/// (fill ≥ 0.1, a tenth of a full layer's mass; sparser layers above are splashes): the near-rest layer (u ≤ `rest_speed` from
+/// the bed up), the plug (from the top down, u within 10 % of the top dense layer's), and the
+/// sheared layer between them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ThreeLayers {
+    /// Thickness of the near-rest layer (m).
+    rest: Real,
+    /// Thickness of the sheared layer (m).
+    sheared: Real,
+    /// Thickness of the plug (m).
+    plug: Real,
+    /// Speed of the plug's top (m/s).
+    u_top: Real,
+}
+
+impl ThreeLayers {
+    fn of(layers: &[Layer], dx: Real, rest_speed: Real) -> Self {
+        let dense: Vec<&Layer> = layers.iter().filter(|l| l.fill >= FLOWING_FILL).collect();
+        let u_top = dense.last().map_or(Real::NAN, |l| l.u_along);
+        let rest = dense
+            .iter()
+            .take_while(|l| l.u_along.abs() <= rest_speed)
+            .count();
+        let plug = dense
+            .iter()
+            .rev()
+            .take_while(|l| (l.u_along - u_top).abs() <= 0.1 * u_top.abs())
+            .count()
+            .min(dense.len() - rest);
+        let sheared = dense.len() - rest - plug;
+        Self {
+            rest: rest as Real * dx,
+            sheared: sheared as Real * dx,
+            plug: plug as Real * dx,
+            u_top,
+        }
+    }
 }
 
 /// A periodic strip 20 spacings long (whole spacings, so the lattice joins across the ends)
@@ -1278,4 +1457,41 @@ fn layer_means(particles: &[(Real, Real, Real)], dx: Real, n: u32) -> Vec<(Real,
         .filter(|(_, s)| s.1 > 0)
         .map(|(k, s)| ((k as Real + 0.5) * dx, s.0 / s.1 as Real))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn layer(k: usize, u_along: Real, fill: Real) -> Layer {
+        Layer {
+            eta: (k as Real + 0.5) * 0.001,
+            u_along,
+            fill,
+            ..Layer::default()
+        }
+    }
+
+    #[test]
+    fn three_layers_are_read_bottom_up_and_top_down_and_splashes_left_out() {
+        // Two layers near rest, two sheared, two within 10 % of the top, one splash.
+        let layers = [
+            layer(0, 0.01, 0.9),
+            layer(1, 0.04, 0.8),
+            layer(2, 0.6, 0.7),
+            layer(3, 1.2, 0.6),
+            layer(4, 1.85, 0.5),
+            layer(5, 2.0, 0.3),
+            layer(6, 3.0, 0.05),
+        ];
+        let t = ThreeLayers::of(&layers, 0.001, 0.05);
+        assert_eq!((t.rest, t.sheared, t.plug), (0.002, 0.002, 0.002));
+        assert_eq!(t.u_top, 2.0);
+        // A flow still accelerating at its top has a one-layer plug; a dead column has no
+        // sheared layer and no plug beyond the near-rest layers.
+        let t = ThreeLayers::of(&layers[..5], 0.001, 0.05);
+        assert_eq!(t.plug, 0.001);
+        let t = ThreeLayers::of(&layers[..2], 0.001, 0.05);
+        assert_eq!((t.rest, t.sheared, t.plug), (0.002, 0.0, 0.0));
+    }
 }
