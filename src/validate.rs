@@ -1071,9 +1071,11 @@ impl Validator {
             &chart,
         )?;
 
-        // Fig. 7: the peak against the plateau's own scatter. Over the ~150 loaded samples
-        // before the window, stationary Gaussian noise would exceed its mean by 4σ with
-        // probability about 150 × 3.2e-5 = 0.5 %: a peak beyond 4σ is the impact's, not noise.
+        // Fig. 7: the loading while the stream's front strikes (its first IMPACT_WINDOW after
+        // arrival) against the plateau, mean against mean. The series is spiky, not Gaussian
+        // (single particles strike the face), so no claim is made on its largest value; the
+        // means are compared with their standard errors σ/√n (successive 0.01 s samples are
+        // close to independent: the spikes last one or two samples).
         let path = ran.scene_dir.join("structures.csv");
         let text = std::fs::read_to_string(&path).map_err(|e| ValidateError::Case {
             case: "flume_options".into(),
@@ -1087,25 +1089,33 @@ impl Validator {
                 if b.1 > a.1 { b } else { a }
             });
         let arrival = pmax.iter().find(|p| p.1 > 0.0).map_or(Real::NAN, |p| p.0);
-        let plateau: Vec<Real> = pmax
-            .iter()
-            .filter(|p| p.0 >= w0 && p.0 <= w1)
-            .map(|p| p.1)
-            .collect();
-        let n = plateau.len().max(1) as Real;
-        let mean = plateau.iter().sum::<Real>() / n;
-        let sd = (plateau.iter().map(|p| (p - mean).powi(2)).sum::<Real>() / n).sqrt();
+        let stats = |t0: Real, t1: Real| {
+            let v: Vec<Real> = pmax
+                .iter()
+                .filter(|p| p.0 >= t0 && p.0 <= t1)
+                .map(|p| p.1)
+                .collect();
+            let n = v.len().max(1) as Real;
+            let mean = v.iter().sum::<Real>() / n;
+            let sd = (v.iter().map(|p| (p - mean).powi(2)).sum::<Real>() / n).sqrt();
+            (mean, sd / n.sqrt())
+        };
+        let (impact, se_i) = stats(arrival, arrival + IMPACT_WINDOW);
+        let (mean, se_p) = stats(w0, w1);
+        let se = (se_i * se_i + se_p * se_p).sqrt();
         self.checks.push(Check {
             case: "flume_options".into(),
             quantity: "1 cm weir: maximum face pressure against time (Fig. 7)".into(),
             reference: "the paper: a peak (≈ 250 Pa), then a lower plateau".into(),
             result: format!(
-                "stream arrives {arrival:.2} s; peak {peak:.0} Pa at {t_peak:.2} s; plateau over {w0}–{w1} s {mean:.0} ± {sd:.0} Pa ({:.0} % of the peak)",
-                100.0 * mean / peak
+                "stream arrives {arrival:.2} s; peak {peak:.0} Pa at {t_peak:.2} s; mean over the first {IMPACT_WINDOW} s {impact:.0} ± {se_i:.0} Pa, over the plateau {w0}–{w1} s {mean:.0} ± {se_p:.0} Pa (± standard errors)"
             ),
-            difference: format!("peak {:+.1} σ above the plateau", (peak - mean) / sd),
-            band: format!("the peak before {w0} s and more than 4σ above the plateau"),
-            pass: Some(t_peak < w0 && peak > mean + 4.0 * sd),
+            difference: format!(
+                "impact {:+.1} standard errors above the plateau",
+                (impact - mean) / se
+            ),
+            band: "the impact's mean above the plateau's by more than 3 standard errors".into(),
+            pass: Some(impact - mean > 3.0 * se),
             options: options.to_string(),
         });
         let mut chart = Chart::new(
@@ -1227,6 +1237,10 @@ const BEFORE_WEIR_HALF_WIDTH: Real = 0.005;
 /// A layer of a profile holding at least this fill (a tenth of a full layer's mass) is part of
 /// the flow; sparser layers are splashes above it.
 const FLOWING_FILL: Real = 0.1;
+/// The impact of a stream's front on a weir, by definition its first quarter second of
+/// loading (s): 25 samples at the flume's 0.01 s output interval, enough for a mean with a
+/// standard error.
+const IMPACT_WINDOW: Real = 0.25;
 /// The window over which the flume's profiles and the pressure plateau are averaged (s).
 const FLUME_WINDOW: [Real; 2] = [2.0, 2.5];
 
