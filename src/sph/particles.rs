@@ -43,12 +43,13 @@ impl Particles {
         self.id.push(id);
     }
 
-    /// Reorders every array: entry k becomes old entry `order[k]`.
-    pub fn permute(&mut self, order: &[u32], scratch: &mut PermuteScratch) {
+    /// Reorders every array: entry k becomes old entry `order[k]`. `real` is a scratch array
+    /// of reals the caller may use for other things between calls (its contents are lost).
+    pub fn permute(&mut self, order: &[u32], scratch: &mut PermuteScratch, real: &mut Vec<Real>) {
         permute(&mut self.x, order, &mut scratch.v2);
         permute(&mut self.u, order, &mut scratch.v2);
-        permute(&mut self.rho, order, &mut scratch.real);
-        permute(&mut self.m, order, &mut scratch.real);
+        permute(&mut self.rho, order, real);
+        permute(&mut self.m, order, real);
         permute(&mut self.id, order, &mut scratch.index);
     }
 
@@ -76,18 +77,18 @@ impl Particles {
     }
 }
 
-/// Reusable buffers for [`Particles::permute`], so that the step loop does not allocate.
+/// Reusable buffers for [`Particles::permute`], so that the step loop does not allocate (the
+/// reals' buffer is the caller's).
 #[derive(Debug, Default)]
 pub struct PermuteScratch {
     v2: Vec<Vec2>,
-    real: Vec<Real>,
     index: Vec<u32>,
 }
 
 impl PermuteScratch {
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
-        self.v2.capacity() * 16 + self.real.capacity() * 8 + self.index.capacity() * 4
+        self.v2.capacity() * 16 + self.index.capacity() * 4
     }
 }
 

@@ -268,6 +268,8 @@ pub struct Solver {
     /// Largest kinematic viscosity ζ/ρ the current step allows (m²/s): C h²/Δtₐ under
     /// `ViscousStep::CapViscosity`, ∞ otherwise.
     nu_cap: Real,
+    /// Scratch reals, one per particle: the reordering's buffer for ρ and m, then the density
+    /// filter's output (8 bytes a particle less than a buffer each).
     scratch_real: Vec<Real>,
     inflow: Option<Inflow>,
     /// A periodic strip (x₀, L): x wraps into [x₀, x₀ + L).
@@ -609,7 +611,8 @@ impl Solver {
     fn sort(&mut self) {
         let support = self.kernel.support();
         let order = self.cells.build(&self.particles.x, support);
-        self.particles.permute(order, &mut self.scratch);
+        self.particles
+            .permute(order, &mut self.scratch, &mut self.scratch_real);
         self.cells
             .list_neighbours(&self.particles.x, support * support);
     }
