@@ -23,7 +23,7 @@
 //!   snapshots, resolved scenario, profile CSV and SVG, plots as SVG and PNG in the shipped
 //!   font, the HTML report).
 //! - [`run`]: drives a scenario from start to end and writes the run directory.
-//! - [`bench`]: solver throughput at several sizes and thread counts (`talus bench`).
+//! - [`bench`](mod@bench): solver throughput at several sizes and thread counts (`talus bench`).
 //! - [`converge`]: one scenario at successive spacings, each result's estimated error against
 //!   the run's cost (`talus converge`).
 //! - [`validate`]: the verification and validation cases against their references

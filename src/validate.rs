@@ -142,7 +142,7 @@ pub struct FlumeNumerics {
     /// Particle spacing Δx (m). Default 1.5e-3 (Table 1).
     pub dx: Real,
     /// Speed of sound c (m/s). Default 20 (Table 1); raised for the frictionless bed's
-    /// faster stream (see [`FlumeNumerics::for_model`]).
+    /// faster stream (to ten times its free-fall speed at the weir, Monaghan's c ≥ 10 v_max).
     pub sound_speed: Real,
     /// How a step meets the viscous limit. Default `cap_viscosity`: at Table 1's ζ⁰_max the
     /// viscous limit is about five times tighter than the acoustic one, and the cap is what

@@ -3,9 +3,10 @@
 //!
 //! The column holds the particles whose chainage lies within a half width of s (a probe's is
 //! one particle spacing: a strip two spacings wide, so that every particle layer has a
-//! particle in it at every instant; a station's can be wider): all of them for a station, which measures the mass that passes, or only the
-//! material ones (at least [`MATERIAL_NEIGHBOURS`] neighbours within 2h) for a probe, whose
-//! depth is its highest particle and must not be set by one splash. Each particle's height
+//! particle in it at every instant; a station's can be wider): all of them for a station,
+//! which measures the mass that passes, or only the material ones (at least
+//! [`MATERIAL_NEIGHBOURS`] neighbours within 2h) for a probe, whose depth is its highest
+//! particle and must not be set by one splash. Each particle's height
 //! above the bed is measured normal to the bed from the bed below the particle itself,
 //! η = (z − z_bed(x)) cos θ with θ the slope at s, so that on a straight bed a bed-parallel
 //! layer has one η across the strip; its velocity is split along the bed (downhill positive)

@@ -4,7 +4,7 @@
 //! - [`envelope`]: largest speed and flow depth along the path over the run.
 //! - [`impact`]: the force of the flow on each structure and end wall.
 //! - [`runout`]: the farthest chainage reached by material over the run, and the travel angle.
-//! - [`column`]: the flow in a column normal to the bed at one chainage; the approaching flow
+//! - [`column`](mod@column): the flow in a column normal to the bed at one chainage; the approaching flow
 //!   at a probe (depth, density, depth-averaged velocity, Froude number).
 //! - [`dead_zone`]: near-rest material against a structure: its length and height.
 //! - [`velocity_profile`]: velocity profiles normal to the bed at stations.

@@ -2,9 +2,8 @@
 //! sheared layer and a plug).
 //!
 //! The column at the station (see [`super::column`]), every particle in it, splashes too, is
-//! cut into layers one particle spacing
-//! Δx thick, from the bed up; each layer's velocity is the mass-weighted mean of its
-//! particles'. A window profile averages every output time in the window, layer by layer,
+//! cut into layers one particle spacing Δx thick, from the bed up; each layer's velocity is the
+//! mass-weighted mean of its particles'. A window profile averages every output time in the window, layer by layer,
 //! weighting each instant by the mass it had in the layer.
 //!
 //! Each layer also says how full it is: its mean mass per instant over ρ₀ times its area

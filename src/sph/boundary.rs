@@ -25,7 +25,7 @@ pub struct WallContact {
     /// kernel-weighted hydrostatic pressure is Pₐ Ψ + ρₐ · this.
     pub virtual_head: Real,
     /// Eq. 21 directions: the merged unit normals of the walls within r₀ = Δx (see
-    /// [`merge_contacts`]).
+    /// `merge_contacts`).
     pub contact_normals: Vec2,
     /// Eq. 16 repulsion, merged (m/s²).
     pub repulsion: Vec2,
