@@ -15,6 +15,7 @@ use crate::math::Real;
 use crate::measure::velocity_profile::{Layer, mean_velocity, rest_depth};
 use crate::output::OutputError;
 use crate::output::plot::{Chart, Series};
+use crate::output::report::Table;
 use crate::run::{RunOptions, run_scene};
 use crate::scenario::{Scenario, Scene};
 use crate::sph::params::ViscousStep;
@@ -328,6 +329,19 @@ struct Ran {
     summary: crate::output::summary::Summary,
     scene_dir: PathBuf,
     solver_particles: Vec<(Real, Real, Real)>,
+}
+
+impl Ran {
+    /// The run's output `file` as a table; an unreadable file is an error of `case`.
+    fn table(&self, case: &str, file: &str) -> Result<Table, ValidateError> {
+        let path = self.scene_dir.join(file);
+        std::fs::read_to_string(&path)
+            .map(|text| Table::read_text(&text))
+            .map_err(|e| ValidateError::Case {
+                case: case.into(),
+                message: format!("{}: {e}", path.display()),
+            })
+    }
 }
 
 impl Validator {
@@ -666,14 +680,7 @@ impl Validator {
     /// The water dam break against Martin & Moyce (1952), a = 0.1 m, Δx = a/20.
     fn dam_break(&mut self) -> Result<(), ValidateError> {
         let ran = self.run("dam_break", DAM_BREAK)?;
-        let series =
-            std::fs::read_to_string(ran.scene_dir.join("timeseries.csv")).map_err(|e| {
-                ValidateError::Case {
-                    case: "dam_break".into(),
-                    message: e.to_string(),
-                }
-            })?;
-        let table = crate::output::report::Table::read_text(&series);
+        let table = ran.table("dam_break", "timeseries.csv")?;
         let (t, front) = (table.numbers("t_s"), table.numbers("front_s_m"));
         let scale = (2.0 * 9.81 / 0.1 as Real).sqrt();
         let mut chart = Chart::new("Dam break: front Z = x/a against T = t √(2g/a)", "T", "Z");
@@ -721,15 +728,10 @@ impl Validator {
     /// A steady stream turned by a tall wall against the momentum balance.
     fn stream_on_wall(&mut self) -> Result<(), ValidateError> {
         let ran = self.run("stream_on_wall", STREAM_ON_TALL_WALL)?;
-        let read = |f: &str| {
-            std::fs::read_to_string(ran.scene_dir.join(f))
-                .map(|t| crate::output::report::Table::read_text(&t))
-                .map_err(|e| ValidateError::Case {
-                    case: "stream_on_wall".into(),
-                    message: e.to_string(),
-                })
-        };
-        let (loads, probes) = (read("structures.csv")?, read("probes.csv")?);
+        let (loads, probes) = (
+            ran.table("stream_on_wall", "structures.csv")?,
+            ran.table("stream_on_wall", "probes.csv")?,
+        );
         let t = loads.numbers("t_s");
         let f = loads.numbers("w1_normal_N_per_m");
         let (h, rho, v) = (
@@ -1076,12 +1078,9 @@ impl Validator {
         // (single particles strike the face), so no claim is made on its largest value; the
         // means are compared with their standard errors σ/√n (successive 0.01 s samples are
         // close to independent: the spikes last one or two samples).
-        let path = ran.scene_dir.join("structures.csv");
-        let text = std::fs::read_to_string(&path).map_err(|e| ValidateError::Case {
-            case: "flume_options".into(),
-            message: format!("{}: {e}", path.display()),
-        })?;
-        let pmax = crate::output::report::Table::read_text(&text).pairs("t_s", "w1_pmax_Pa");
+        let pmax = ran
+            .table("flume_options", "structures.csv")?
+            .pairs("t_s", "w1_pmax_Pa");
         let (t_peak, peak) = pmax
             .iter()
             .copied()
@@ -1311,28 +1310,25 @@ snapshot_every = 0
 
 /// The window profile of station `name` in the run's `velocity_profiles.csv`, lowest first.
 fn window_layers(ran: &Ran, name: &str) -> Result<Vec<Layer>, ValidateError> {
-    let path = ran.scene_dir.join("velocity_profiles.csv");
-    let text = std::fs::read_to_string(&path).map_err(|e| ValidateError::Case {
-        case: "flume".into(),
-        message: format!("{}: {e}", path.display()),
-    })?;
-    let t = crate::output::report::Table::read_text(&text);
-    let station = t.column("station").map_or(Vec::new(), |k| {
-        t.rows.iter().map(|r| r[k].clone()).collect::<Vec<_>>()
-    });
+    let t = ran.table("flume", "velocity_profiles.csv")?;
+    let station = t.column("station");
     let (from, to) = (t.numbers("t_from_s"), t.numbers("t_to_s"));
     let (eta, u, fill) = (
         t.numbers("eta_m"),
         t.numbers("u_along_m_s"),
         t.numbers("fill"),
     );
-    // The window's rows are those whose times differ; instants have t_from = t_to.
-    Ok((0..u.len())
-        .filter(|&k| to[k] > from[k] && station[k] == name)
-        .map(|k| Layer {
-            eta: eta[k],
-            u_along: u[k],
-            fill: fill[k],
+    // The window's rows are those whose times differ; instants have t_from = t_to. A missing
+    // column leaves no rows (zip stops at the shortest).
+    Ok(t.rows
+        .iter()
+        .zip(from.iter().zip(&to))
+        .zip(eta.iter().zip(u.iter().zip(&fill)))
+        .filter(|((row, (a, b)), _)| b > a && station.is_some_and(|c| row[c] == name))
+        .map(|(_, (&eta, (&u_along, &fill)))| Layer {
+            eta,
+            u_along,
+            fill,
             ..Layer::default()
         })
         .collect())
@@ -1363,19 +1359,19 @@ struct ThreeLayers {
 
 impl ThreeLayers {
     fn of(layers: &[Layer], dx: Real, rest_speed: Real) -> Self {
-        let dense: Vec<&Layer> = layers.iter().filter(|l| l.fill >= FLOWING_FILL).collect();
-        let u_top = dense.last().map_or(Real::NAN, |l| l.u_along);
-        let rest = dense
+        let flowing: Vec<&Layer> = layers.iter().filter(|l| l.fill >= FLOWING_FILL).collect();
+        let u_top = flowing.last().map_or(Real::NAN, |l| l.u_along);
+        let rest = flowing
             .iter()
             .take_while(|l| l.u_along.abs() <= rest_speed)
             .count();
-        let plug = dense
+        let plug = flowing
             .iter()
             .rev()
             .take_while(|l| (l.u_along - u_top).abs() <= 0.1 * u_top.abs())
             .count()
-            .min(dense.len() - rest);
-        let sheared = dense.len() - rest - plug;
+            .min(flowing.len() - rest);
+        let sheared = flowing.len() - rest - plug;
         Self {
             rest: rest as Real * dx,
             sheared: sheared as Real * dx,
