@@ -107,16 +107,18 @@ const STAGES: [(&str, Stage); 5] = [
     ("integration", Stage::Integration),
 ];
 
-/// Each stage of a step alone, on `scene` with the two threads of `pool`, as group `group`.
+/// Each stage of a step alone, on `scene` with the threads of `pool`, as group `group`.
 fn bench_each_stage(c: &mut Criterion, group: &str, pool: &rayon::ThreadPool, scene: &mut Scene) {
     let n = scene.solver.particles().len() as u64;
+    let threads = pool.current_num_threads();
     let mut group = c.benchmark_group(group);
     group.throughput(Throughput::Elements(n));
     group.sample_size(20);
     for (stage_name, stage) in STAGES {
-        group.bench_function(format!("{stage_name}_{n}_particles_2_threads"), |b| {
-            b.iter(|| pool.install(|| scene.solver.run_stage(stage)))
-        });
+        group.bench_function(
+            format!("{stage_name}_{n}_particles_{threads}_threads"),
+            |b| b.iter(|| pool.install(|| scene.solver.run_stage(stage))),
+        );
     }
     group.finish();
 }
@@ -128,9 +130,12 @@ fn bench_stages(c: &mut Criterion) {
     }
 }
 
+/// The flowing dam break's stages with 1 and 2 threads: how well each stage shares its work.
 fn bench_stages_flowing(c: &mut Criterion) {
-    let (pool, mut scene) = flowing_dam_break(2);
-    bench_each_stage(c, "stage_flowing/dam_break", &pool, &mut scene);
+    for threads in [2, 1] {
+        let (pool, mut scene) = flowing_dam_break(threads);
+        bench_each_stage(c, "stage_flowing/dam_break", &pool, &mut scene);
+    }
 }
 
 criterion_group!(benches, bench_steps, bench_stages, bench_stages_flowing);

@@ -96,3 +96,33 @@ proptest! {
         prop_assert_eq!(pairs_listed(&pos, radius), pairs_brute_force(&pos, radius));
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// The build is cut into one share of whole columns per thread: with 1, 3 and 7 threads it
+    /// gives the same order (a stable sort by column, then row) and the oracle's pairs, also
+    /// when a share holds no particle (clouds narrower than the shares).
+    #[test]
+    fn the_build_is_the_same_in_any_number_of_shares(
+        points in prop::collection::vec((-3.0f64..3.0, -1.0f64..1.0), 1..400),
+        radius in 0.05f64..0.8,
+    ) {
+        let pos: Vec<Vec2> = points.iter().map(|&(x, z)| vec2(x, z)).collect();
+        let built = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut cells = talus::sph::neighbours::CellList::default();
+                let order = cells.build(&pos, radius).to_vec();
+                (order, pairs_cell_list(&pos, radius), pairs_listed(&pos, radius))
+            })
+        };
+        let one = built(1);
+        let brute = pairs_brute_force(&pos, radius);
+        prop_assert_eq!(&one.1, &brute);
+        prop_assert_eq!(&one.2, &brute);
+        for threads in [3, 7] {
+            prop_assert_eq!(&built(threads), &one);
+        }
+    }
+}

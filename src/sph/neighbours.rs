@@ -6,7 +6,9 @@
 //! would be mostly empty; instead cells are stored column by column: a counting sort by column
 //! (dense over the columns, O(N + columns)), then a stable insertion sort by row inside each
 //! column (O(N) in practice, because the particles are kept in the previous step's order and
-//! move less than a cell per step). Only occupied cells exist. Each occupied cell stores, for
+//! move less than a cell per step). The sort, and the listing of occupied cells, are cut into
+//! shares of whole columns, one per thread, each writing its own part of the arrays, so that
+//! no stage of the build runs on one thread alone. Only occupied cells exist. Each occupied cell stores, for
 //! the columns to its left, itself and to its right, the contiguous range of particles in rows
 //! r − 1 … r + 1, found by binary search among the occupied cells of that column.
 //!
@@ -15,7 +17,9 @@
 //!
 //! Once per step, [`CellList::list_neighbours`] marks which candidates of those three ranges
 //! are neighbours, one bit each, without a branch; the passes then visit the marked ones
-//! only ([`CellList::for_each_listed`]). In a flow, whether the next candidate lies within 2h
+//! only ([`CellList::for_each_listed`]). (Marking inside the first pass, just before its
+//! visit, was measured slower on one thread and on two: 2.75 M against 2.82 M
+//! particle-steps/s on the flowing dam break.) In a flow, whether the next candidate lies within 2h
 //! is a coin toss that the processor's branch predictor loses two passes out of two (on the
 //! initial lattice it is the same pattern for every particle and is learnt): measured, the
 //! passes ran 2.5 × slower in a flowing dam break than on its lattice with the same
@@ -62,6 +66,132 @@ pub struct CellList {
     listed: Vec<[u32; 3]>,
     /// The squared radius of the last [`CellList::list_neighbours`] (m²).
     listed_radius2: Real,
+    /// Each share's histogram of the keys' columns (shares × columns).
+    share_count: Vec<u32>,
+    /// (first column, first sorted particle) of each share, then (columns, n).
+    share_bounds: Vec<(usize, usize)>,
+}
+
+/// Most shares the build is cut into (one per thread).
+const MAX_SHARES: usize = 64;
+
+/// Sorts the shares bounded by `bounds` (a window of [`CellList`]'s `share_bounds`) side by
+/// side: each places the keys of its columns, in input order, at its columns' cursors in
+/// `sorted`, sorts each of its columns by row (stable insertion sort, O(n) when the input is
+/// the previous step's order) and counts the occupied cells of each of its columns into
+/// `cells_in_column`. The slices are the window's parts of the whole arrays: `sorted` from the
+/// window's first particle, `cursor` and `cells_in_column` from its first column.
+fn sort_shares(
+    bounds: &[(usize, usize)],
+    keys: &[(u32, u32)],
+    sorted: &mut [[u32; 3]],
+    cursor: &mut [u32],
+    cells_in_column: &mut [u32],
+) {
+    let ((c0, p0), (c1, _)) = (bounds[0], bounds[bounds.len() - 1]);
+    if bounds.len() > 2 {
+        let mid = bounds.len() / 2;
+        let (cm, pm) = bounds[mid];
+        let (sorted_a, sorted_b) = sorted.split_at_mut(pm - p0);
+        let (cursor_a, cursor_b) = cursor.split_at_mut(cm - c0);
+        let (cells_a, cells_b) = cells_in_column.split_at_mut(cm - c0);
+        rayon::join(
+            || sort_shares(&bounds[..=mid], keys, sorted_a, cursor_a, cells_a),
+            || sort_shares(&bounds[mid..], keys, sorted_b, cursor_b, cells_b),
+        );
+        return;
+    }
+    let (lo, hi) = (c0 as u32, c1 as u32);
+    for (i, &(c, r)) in keys.iter().enumerate() {
+        if (lo..hi).contains(&c) {
+            let slot = &mut cursor[(c - lo) as usize];
+            sorted[*slot as usize - p0] = [c, r, i as u32];
+            *slot += 1;
+        }
+    }
+    for column in sorted.chunk_by_mut(|a, b| a[0] == b[0]) {
+        for k in 1..column.len() {
+            let key = column[k];
+            let mut j = k;
+            while j > 0 && column[j - 1][1] > key[1] {
+                column[j] = column[j - 1];
+                j -= 1;
+            }
+            column[j] = key;
+        }
+        let cells = 1 + column.windows(2).filter(|w| w[0][1] != w[1][1]).count();
+        cells_in_column[(column[0][0] - lo) as usize] = cells as u32;
+    }
+}
+
+/// The occupied cells' arrays and each sorted particle's cell and input index, for one window
+/// of shares (the cell slices from the window's first cell, the particle slices from its first
+/// particle).
+struct CellsOut<'a> {
+    row: &'a mut [u32],
+    column: &'a mut [u32],
+    start: &'a mut [u32],
+    particle_cell: &'a mut [u32],
+    order: &'a mut [u32],
+}
+
+/// Fills [`CellsOut`] for the shares bounded by `bounds`, side by side, from the sorted keys
+/// and the first occupied cell of each column (`column_cells`, whole).
+fn fill_cells(
+    bounds: &[(usize, usize)],
+    column_cells: &[u32],
+    sorted: &[[u32; 3]],
+    out: CellsOut<'_>,
+) {
+    let ((c0, p0), (_, p1)) = (bounds[0], bounds[bounds.len() - 1]);
+    let first_cell = column_cells[c0] as usize;
+    if bounds.len() > 2 {
+        let mid = bounds.len() / 2;
+        let (cm, pm) = bounds[mid];
+        let cell_split = column_cells[cm] as usize - first_cell;
+        let (row_a, row_b) = out.row.split_at_mut(cell_split);
+        let (column_a, column_b) = out.column.split_at_mut(cell_split);
+        let (start_a, start_b) = out.start.split_at_mut(cell_split);
+        let (pc_a, pc_b) = out.particle_cell.split_at_mut(pm - p0);
+        let (order_a, order_b) = out.order.split_at_mut(pm - p0);
+        rayon::join(
+            || {
+                let out = CellsOut {
+                    row: row_a,
+                    column: column_a,
+                    start: start_a,
+                    particle_cell: pc_a,
+                    order: order_a,
+                };
+                fill_cells(&bounds[..=mid], column_cells, sorted, out)
+            },
+            || {
+                let out = CellsOut {
+                    row: row_b,
+                    column: column_b,
+                    start: start_b,
+                    particle_cell: pc_b,
+                    order: order_b,
+                };
+                fill_cells(&bounds[mid..], column_cells, sorted, out)
+            },
+        );
+        return;
+    }
+    let mut cell = None;
+    let mut prev: Option<(u32, u32)> = None;
+    for (k, &[c, r, i]) in (p0..p1).zip(&sorted[p0..p1]) {
+        if prev != Some((c, r)) {
+            let local = cell.map_or(0, |l| l + 1);
+            out.row[local] = r;
+            out.column[local] = c;
+            out.start[local] = k as u32;
+            cell = Some(local);
+            prev = Some((c, r));
+        }
+        out.particle_cell[k - p0] = (first_cell + cell.unwrap_or(0)) as u32;
+        out.order[k - p0] = i;
+    }
 }
 
 /// Longest candidate range whose neighbours are marked as bits (one `u32`); about 17
@@ -134,73 +264,79 @@ impl CellList {
                 let r = ((p.y - lo.y) * inv) as u32;
                 (c, r)
             }));
-        // Counting sort by column (stable).
-        self.column_count.clear();
-        self.column_count.resize(self.columns + 1, 0);
-        for &(c, _) in &self.keys {
-            self.column_count[c as usize + 1] += 1;
-        }
-        for c in 0..self.columns {
-            self.column_count[c + 1] += self.column_count[c];
-        }
-        self.keys_sorted.clear();
-        self.keys_sorted.resize(n, [0; 3]);
-        {
-            self.cursor.clear();
-            self.cursor.extend_from_slice(&self.column_count);
-            for (i, &(c, r)) in self.keys.iter().enumerate() {
-                let slot = &mut self.cursor[c as usize];
-                self.keys_sorted[*slot as usize] = [c, r, i as u32];
-                *slot += 1;
-            }
-        }
-        // Stable insertion sort by row within each column, the columns in parallel.
-        self.keys_sorted
-            .par_chunk_by_mut(|a, b| a[0] == b[0])
-            .for_each(|column| {
-                for k in 1..column.len() {
-                    let key = column[k];
-                    let mut j = k;
-                    while j > 0 && column[j - 1][1] > key[1] {
-                        column[j] = column[j - 1];
-                        j -= 1;
-                    }
-                    column[j] = key;
+        // Counting sort by column (stable), then by row within each column, and the occupied
+        // cells, in shares of whole columns, one share a thread (`sort_shares`, `fill_cells`).
+        let shares = rayon::current_num_threads().clamp(1, MAX_SHARES);
+        let columns = self.columns;
+        // Per-share histograms of the keys' columns, the shares' keys in parallel.
+        let per_share = n.div_ceil(shares).max(1);
+        self.share_count.clear();
+        self.share_count.resize(shares * columns, 0);
+        self.share_count
+            .par_chunks_mut(columns)
+            .zip(self.keys.par_chunks(per_share))
+            .for_each(|(count, keys)| {
+                for &(c, _) in keys {
+                    count[c as usize] += 1;
                 }
             });
-        self.order.clear();
-        self.order.par_extend(
-            self.keys_sorted
-                .par_iter()
-                .with_min_len(CHUNK)
-                .map(|key| key[2]),
-        );
-        // Occupied cells.
-        self.cell_row.clear();
-        self.cell_column.clear();
-        self.cell_start.clear();
-        self.column_cells.clear();
-        self.column_cells.resize(self.columns + 1, 0);
-        self.particle_cell.clear();
-        self.particle_cell.resize(n, 0);
-        let mut prev: Option<(u32, u32)> = None;
-        for k in 0..n {
-            let [c, r, _] = self.keys_sorted[k];
-            if prev != Some((c, r)) {
-                self.cell_row.push(r);
-                self.cell_column.push(c);
-                self.cell_start.push(k as u32);
-                self.column_cells[c as usize + 1] += 1;
-                prev = Some((c, r));
-            }
-            self.particle_cell[k] = (self.cell_row.len() - 1) as u32;
+        self.column_count.clear();
+        self.column_count.resize(columns + 1, 0);
+        for c in 0..columns {
+            let in_column: u32 = (0..shares).map(|b| self.share_count[b * columns + c]).sum();
+            self.column_count[c + 1] = self.column_count[c] + in_column;
         }
-        self.cell_start.push(n as u32);
-        for c in 0..self.columns {
+        // Share boundaries: whole columns, about n/shares particles each.
+        self.share_bounds.clear();
+        self.share_bounds.push((0, 0));
+        let mut c = 0;
+        for t in 1..shares {
+            let target = (t * n / shares) as u32;
+            while c < columns && self.column_count[c] < target {
+                c += 1;
+            }
+            self.share_bounds.push((c, self.column_count[c] as usize));
+        }
+        self.share_bounds.push((columns, n));
+        // Every entry of the arrays below is written before it is read, so they are only
+        // resized, never cleared: a clear and refill of n entries is a serial stretch long
+        // enough (≈ 10 µs at 20 000 particles) for an idle worker to fall asleep, and waking
+        // it costs the next parallel region tens of µs.
+        self.keys_sorted.resize(n, [0; 3]);
+        self.cursor.clear();
+        self.cursor.extend_from_slice(&self.column_count[..columns]);
+        self.column_cells.clear();
+        self.column_cells.resize(columns + 1, 0);
+        sort_shares(
+            &self.share_bounds,
+            &self.keys,
+            &mut self.keys_sorted,
+            &mut self.cursor,
+            &mut self.column_cells[1..],
+        );
+        for c in 0..columns {
             self.column_cells[c + 1] += self.column_cells[c];
         }
+        let cells = self.column_cells[columns] as usize;
+        self.cell_row.resize(cells, 0);
+        self.cell_column.resize(cells, 0);
+        self.cell_start.resize(cells + 1, 0);
+        self.cell_start[cells] = n as u32;
+        self.particle_cell.resize(n, 0);
+        self.order.resize(n, 0);
+        fill_cells(
+            &self.share_bounds,
+            &self.column_cells,
+            &self.keys_sorted,
+            CellsOut {
+                row: &mut self.cell_row,
+                column: &mut self.cell_column,
+                start: &mut self.cell_start[..cells],
+                particle_cell: &mut self.particle_cell,
+                order: &mut self.order,
+            },
+        );
         // Neighbourhood ranges of each occupied cell, the cells in parallel.
-        let cells = self.cell_row.len();
         self.cell_ranges.clear();
         self.cell_ranges.resize(cells, [(0, 0); 3]);
         self.cell_shift.clear();
@@ -301,48 +437,58 @@ impl CellList {
     /// [`CellList::for_each_listed`]. Valid until the positions change.
     pub fn list_neighbours(&mut self, x: &[Vec2], radius2: Real) {
         use rayon::prelude::*;
-        let n = x.len();
-        self.listed.resize(n, [0; 3]);
         self.listed_radius2 = radius2;
-        let (cell_ranges, particle_cell, cell_shift) =
-            (&self.cell_ranges, &self.particle_cell, &self.cell_shift);
-        self.listed
+        // Out of the structure while it is shared by the workers.
+        let mut marks = std::mem::take(&mut self.listed);
+        marks.resize(x.len(), [0; 3]);
+        let cells = &*self;
+        marks
             .par_iter_mut()
             .with_min_len(CHUNK)
             .enumerate()
-            .for_each(|(i, marks)| {
-                let cell = particle_cell[i] as usize;
-                for (slot, &(a, b)) in cell_ranges[cell].iter().enumerate() {
-                    let (a, b) = (a as usize, b as usize);
-                    let mut bits = 0u32;
-                    if b - a <= LISTED_RANGE {
-                        let (xi, zi) = (x[i].x - shift_of(cell_shift, cell, slot), x[i].y);
-                        // Four candidates at a time, so that the compiler can pair them.
-                        let chunks = x[a..b].chunks_exact(4);
-                        let rest = chunks.remainder();
-                        for (c, q) in chunks.enumerate() {
-                            let d2: [Real; 4] = std::array::from_fn(|l| {
-                                let (dx, dz) = (xi - q[l].x, zi - q[l].y);
-                                dx * dx + dz * dz
-                            });
-                            let m = u32::from(d2[0] < radius2)
-                                | u32::from(d2[1] < radius2) << 1
-                                | u32::from(d2[2] < radius2) << 2
-                                | u32::from(d2[3] < radius2) << 3;
-                            bits |= m << (4 * c);
-                        }
-                        let base = (b - a) - rest.len();
-                        for (k, xj) in rest.iter().enumerate() {
-                            let (dx, dz) = (xi - xj.x, zi - xj.y);
-                            bits |= u32::from(dx * dx + dz * dz < radius2) << (base + k);
-                        }
-                        if (a..b).contains(&i) {
-                            bits &= !(1 << (i - a));
-                        }
-                    }
-                    marks[slot] = bits;
+            .for_each(|(i, m)| *m = cells.marks_of(i, x));
+        self.listed = marks;
+    }
+
+    /// The marks of sorted particle i: in each of its three ranges (a, b), bit k set when
+    /// particle a + k (≠ i) is closer than the root of `listed_radius2`; a range longer than [`LISTED_RANGE`] gets no marks (it is
+    /// filtered when visited).
+    #[inline(always)]
+    fn marks_of(&self, i: usize, x: &[Vec2]) -> [u32; 3] {
+        let radius2 = self.listed_radius2;
+        let cell = self.particle_cell[i] as usize;
+        let mut marks = [0u32; 3];
+        for (slot, &(a, b)) in self.cell_ranges[cell].iter().enumerate() {
+            let (a, b) = (a as usize, b as usize);
+            let mut bits = 0u32;
+            if b - a <= LISTED_RANGE {
+                let (xi, zi) = (x[i].x - self.shift(cell, slot), x[i].y);
+                // Four candidates at a time, so that the compiler can pair them.
+                let chunks = x[a..b].chunks_exact(4);
+                let rest = chunks.remainder();
+                for (c, q) in chunks.enumerate() {
+                    let d2: [Real; 4] = std::array::from_fn(|l| {
+                        let (dx, dz) = (xi - q[l].x, zi - q[l].y);
+                        dx * dx + dz * dz
+                    });
+                    let m = u32::from(d2[0] < radius2)
+                        | u32::from(d2[1] < radius2) << 1
+                        | u32::from(d2[2] < radius2) << 2
+                        | u32::from(d2[3] < radius2) << 3;
+                    bits |= m << (4 * c);
                 }
-            });
+                let base = (b - a) - rest.len();
+                for (k, xj) in rest.iter().enumerate() {
+                    let (dx, dz) = (xi - xj.x, zi - xj.y);
+                    bits |= u32::from(dx * dx + dz * dz < radius2) << (base + k);
+                }
+                if (a..b).contains(&i) {
+                    bits &= !(1 << (i - a));
+                }
+            }
+            marks[slot] = bits;
+        }
+        marks
     }
 
     /// Calls `f(j, xᵢ − xⱼ, |xᵢ − xⱼ|²)` for every neighbour j of sorted particle i that the last
@@ -388,6 +534,8 @@ impl CellList {
             + self.particle_cell.capacity() * 4
             + self.cell_shift.capacity() * 24
             + self.listed.capacity() * 12
+            + self.share_count.capacity() * 4
+            + self.share_bounds.capacity() * 16
     }
 }
 

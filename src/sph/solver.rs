@@ -49,6 +49,28 @@ pub struct Stress {
     pub tau_xz: Real,
 }
 
+/// What pass 1 finds besides its per-particle output.
+#[derive(Clone, Copy, Debug)]
+struct PassOne {
+    /// Largest ζ/ρ (m²/s), for the viscous step limit.
+    max_nu: Real,
+    /// Particles whose ζ reached the viscosity cap ρ ν_cap.
+    capped: u64,
+}
+
+/// σ/ρ² (xx, xz, zz) with σ = −P I + τ (Eq. 10).
+#[inline(always)]
+fn sigma_over_rho2(p: Real, t: &Stress, rho: Real) -> [Real; 3] {
+    let inv = 1.0 / (rho * rho);
+    [(-p + t.tau_xx) * inv, t.tau_xz * inv, (-p - t.tau_xx) * inv]
+}
+
+/// −P/ρ², the σ/ρ² of an inviscid material.
+#[inline(always)]
+fn minus_p_over_rho2(p: Real, rho: Real) -> Real {
+    -p / (rho * rho)
+}
+
 /// Per-particle rates.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Rates {
@@ -513,9 +535,9 @@ impl Solver {
     /// order may change).
     pub fn evaluate(&mut self) {
         self.sort();
-        self.update_pressure();
+        let max_speed = self.update_pressure();
         self.find_wall_contacts();
-        self.nu_cap = self.viscosity_cap(self.max_speed(), self.last_max_acc);
+        self.nu_cap = self.viscosity_cap(max_speed, self.last_max_acc);
         self.pass_density_and_stress();
         self.update_stress_over_rho2();
         self.pass_momentum();
@@ -542,55 +564,31 @@ impl Solver {
     }
 
     /// Advances one step, at most `dt_max` long (s).
+    ///
+    /// After the sort, a step is six parallel regions (pressure, walls, pass 1, state update,
+    /// pass 2, integration), each reduction done inside the region whose data it reads: with two
+    /// threads, an idle worker falls asleep after about 20 µs without work and waking it
+    /// costs the next region tens of µs, so short regions of their own, or serial stretches
+    /// between regions, cost more than their work.
     pub fn step(&mut self, dt_max: Real) -> Result<StepReport, SolverError> {
         self.sort();
-        self.update_pressure();
+        let max_speed = self.update_pressure();
         self.find_wall_contacts();
-        let max_speed = self.max_speed();
         self.nu_cap = self.viscosity_cap(max_speed, self.last_max_acc);
-        self.pass_density_and_stress();
-        let limits = self.limits(max_speed);
-        if self.nu_cap.is_finite() {
-            let nu_cap = self.nu_cap;
-            self.counts.viscosity_capped += self
-                .stress
-                .par_iter()
-                .with_min_len(MIN_CHUNK)
-                .zip(self.particles.rho.par_iter())
-                .filter(|(s, rho)| s.zeta >= **rho * nu_cap)
-                .count() as u64;
-        }
+        let pass = self.pass_density_and_stress();
+        self.counts.viscosity_capped += pass.capped;
+        let limits = TimeStepLimits::new(&self.numerics, max_speed, self.last_max_acc, pass.max_nu);
         let dt = limits.dt().min(dt_max);
-        // Without tension a particle below ρ₀ carries no pressure; its density is held at ρ₀
-        // (the same state for the momentum and energy equations), so that a particle that left
-        // the bulk keeps a sane volume m/ρ and resists at once when it is pressed again,
-        // rather than letting itself be squeezed against a wall until its deficit is filled.
-        let rates = &self.rates;
-        let floor = if self.eos.tension {
-            Real::NEG_INFINITY
-        } else {
-            self.eos.rho0
-        };
-        self.particles
-            .rho
-            .par_iter_mut()
-            .with_min_len(MIN_CHUNK)
-            .enumerate()
-            .for_each(|(i, rho)| *rho = (*rho + dt * rates[i].drho).max(floor));
         let every = self.numerics.density_filter_interval as u64;
         if every > 0 && (self.steps + 1).is_multiple_of(every) {
+            self.advance_density(dt);
             self.filter_density();
+            self.update_pressure();
+            self.update_stress_over_rho2();
+        } else {
+            self.advance_density_and_stress(dt);
         }
-        self.update_pressure();
-        self.update_stress_over_rho2();
-        self.pass_momentum();
-        self.last_max_acc = self
-            .rates
-            .par_iter()
-            .with_min_len(MIN_CHUNK)
-            .map(|r| r.acc.norm_squared())
-            .reduce(|| 0.0, Real::max)
-            .sqrt();
+        self.last_max_acc = self.pass_momentum();
         let report = StepReport { dt, limits };
         self.integrate(dt);
         self.time += dt;
@@ -617,7 +615,9 @@ impl Solver {
             .list_neighbours(&self.particles.x, support * support);
     }
 
-    fn update_pressure(&mut self) {
+    /// P from ρ (the equation of state); returns the largest particle speed (m/s), found in
+    /// the same pass.
+    fn update_pressure(&mut self) -> Real {
         let n = self.particles.len();
         let eos = self.eos;
         self.pressure.resize(n, 0.0);
@@ -625,7 +625,70 @@ impl Solver {
             .par_iter_mut()
             .with_min_len(MIN_CHUNK)
             .zip(self.particles.rho.par_iter())
-            .for_each(|(p, &rho)| *p = eos.pressure(rho));
+            .zip(self.particles.u.par_iter())
+            .map(|((p, &rho), u)| {
+                *p = eos.pressure(rho);
+                u.norm_squared()
+            })
+            .reduce(|| 0.0, Real::max)
+            .sqrt()
+    }
+
+    /// Without tension a particle below ρ₀ carries no pressure; its density is held at ρ₀
+    /// (the same state for the momentum and energy equations), so that a particle that left
+    /// the bulk keeps a sane volume m/ρ and resists at once when it is pressed again, rather
+    /// than letting itself be squeezed against a wall until its deficit is filled.
+    fn density_floor(&self) -> Real {
+        if self.eos.tension {
+            Real::NEG_INFINITY
+        } else {
+            self.eos.rho0
+        }
+    }
+
+    /// ρ ← max(ρ + Δt dρ/dt, floor) ([`Solver::density_floor`]).
+    fn advance_density(&mut self, dt: Real) {
+        let (rates, floor) = (&self.rates, self.density_floor());
+        self.particles
+            .rho
+            .par_iter_mut()
+            .with_min_len(MIN_CHUNK)
+            .zip(rates.par_iter())
+            .for_each(|(rho, r)| *rho = (*rho + dt * r.drho).max(floor));
+    }
+
+    /// [`Solver::advance_density`], then P and σ/ρ² from the new ρ
+    /// ([`Solver::update_pressure`], [`Solver::update_stress_over_rho2`]), in one pass.
+    fn advance_density_and_stress(&mut self, dt: Real) {
+        let n = self.particles.len();
+        let (eos, floor) = (self.eos, self.density_floor());
+        let (rates, stress) = (&self.rates, &self.stress);
+        self.pressure.resize(n, 0.0);
+        let state = self
+            .particles
+            .rho
+            .par_iter_mut()
+            .with_min_len(MIN_CHUNK)
+            .zip(self.pressure.par_iter_mut())
+            .enumerate()
+            .map(move |(i, (rho, p))| {
+                *rho = (*rho + dt * rates[i].drho).max(floor);
+                *p = eos.pressure(*rho);
+                (i, *rho, *p)
+            });
+        if self.rheology.is_inviscid() {
+            self.minus_p_over_rho2.resize(n, 0.0);
+            let out = &mut self.minus_p_over_rho2;
+            state
+                .zip(out.par_iter_mut())
+                .for_each(|((_, rho, p), s)| *s = minus_p_over_rho2(p, rho));
+        } else {
+            self.sigma_over_rho2.resize(n, [0.0; 3]);
+            let out = &mut self.sigma_over_rho2;
+            state
+                .zip(out.par_iter_mut())
+                .for_each(|((i, rho, p), sig)| *sig = sigma_over_rho2(p, &stress[i], rho));
+        }
     }
 
     /// The walls within 2h of each particle, for the two passes and the integration.
@@ -655,16 +718,17 @@ impl Solver {
     }
 
     /// Pass 1: dρ/dt (Eq. 5, walls included, from the contacts found just before), neighbour
-    /// counts and, unless the material is inviscid, ε̇ → ζ → τ.
-    fn pass_density_and_stress(&mut self) {
+    /// counts and, unless the material is inviscid, ε̇ → ζ → τ; returns the largest ζ/ρ and
+    /// the count of capped viscosities, found in the same pass.
+    fn pass_density_and_stress(&mut self) -> PassOne {
         if self.rheology.is_inviscid() {
-            self.pass_density_and_stress_impl::<false>();
+            self.pass_density_and_stress_impl::<false>()
         } else {
-            self.pass_density_and_stress_impl::<true>();
+            self.pass_density_and_stress_impl::<true>()
         }
     }
 
-    fn pass_density_and_stress_impl<const VISCOUS: bool>(&mut self) {
+    fn pass_density_and_stress_impl<const VISCOUS: bool>(&mut self) -> PassOne {
         let n = self.particles.len();
         self.stress.resize(n, Stress::default());
         self.rates.resize(n, Rates::default());
@@ -674,12 +738,13 @@ impl Solver {
         let rheology = self.rheology.as_ref();
         let correct = self.numerics.gradient_correction;
         let nu_cap = self.nu_cap;
-        self.stress
+        let (max_nu, capped) = self
+            .stress
             .par_iter_mut()
             .with_min_len(MIN_CHUNK)
             .zip(self.rates.par_iter_mut())
             .enumerate()
-            .for_each(|(i, (stress, rates))| {
+            .map(|(i, (stress, rates))| {
                 let (ui, rhoi) = (particles.u[i], particles.rho[i]);
                 let mut drho = 0.0;
                 let mut count = 0u32;
@@ -748,7 +813,15 @@ impl Solver {
                         tau_xz: 2.0 * zeta * exz,
                     };
                 }
-            });
+                // The time-step limit's ν and the capped count (zero for an inviscid material).
+                let nu = stress.zeta / rhoi;
+                (
+                    nu,
+                    u64::from(nu_cap.is_finite() && stress.zeta >= rhoi * nu_cap),
+                )
+            })
+            .reduce(|| (0.0, 0), |a, b| (a.0.max(b.0), a.1 + b.1));
+        PassOne { max_nu, capped }
     }
 
     /// Density re-initialisation: a kernel average of the excess density ρ − ρ₀ (that is, of
@@ -812,7 +885,7 @@ impl Solver {
                 .par_iter_mut()
                 .with_min_len(MIN_CHUNK)
                 .enumerate()
-                .for_each(|(i, s)| *s = -pressure[i] / (rho[i] * rho[i]));
+                .for_each(|(i, s)| *s = minus_p_over_rho2(pressure[i], rho[i]));
             return;
         }
         self.sigma_over_rho2.resize(n, [0.0; 3]);
@@ -820,23 +893,20 @@ impl Solver {
             .par_iter_mut()
             .with_min_len(MIN_CHUNK)
             .enumerate()
-            .for_each(|(i, sig)| {
-                let inv = 1.0 / (rho[i] * rho[i]);
-                let (p, t) = (pressure[i], &stress[i]);
-                *sig = [(-p + t.tau_xx) * inv, t.tau_xz * inv, (-p - t.tau_xx) * inv];
-            });
+            .for_each(|(i, sig)| *sig = sigma_over_rho2(pressure[i], &stress[i], rho[i]));
     }
 
-    /// Pass 2: du/dt (Eq. 4 with Eq. 10 and Eqs. 7–8), gravity and the wall force.
-    fn pass_momentum(&mut self) {
+    /// Pass 2: du/dt (Eq. 4 with Eq. 10 and Eqs. 7–8), gravity and the wall force; returns
+    /// the largest |du/dt| (m/s²), for the next step's force limit.
+    fn pass_momentum(&mut self) -> Real {
         if self.rheology.is_inviscid() {
-            self.pass_momentum_impl::<false>();
+            self.pass_momentum_impl::<false>()
         } else {
-            self.pass_momentum_impl::<true>();
+            self.pass_momentum_impl::<true>()
         }
     }
 
-    fn pass_momentum_impl<const VISCOUS: bool>(&mut self) {
+    fn pass_momentum_impl<const VISCOUS: bool>(&mut self) -> Real {
         let (kernel, cells, particles, pressure, sig, iso) = (
             &self.kernel,
             &self.cells,
@@ -857,7 +927,7 @@ impl Solver {
             .par_iter_mut()
             .with_min_len(MIN_CHUNK)
             .enumerate()
-            .for_each(|(i, out)| {
+            .map(|(i, out)| {
                 let (ui, rhoi, mi) = (particles.u[i], particles.rho[i], particles.m[i]);
                 let (si, isoi) = if VISCOUS {
                     (sig[i], 0.0)
@@ -894,29 +964,10 @@ impl Solver {
                 let wall_acc = wall_model.acceleration(contacts.get(i), ui, pressure[i], rhoi, mi);
                 out.wall_acc = wall_acc;
                 out.acc = acc + gravity + wall_acc;
-            });
-    }
-
-    /// Largest particle speed (m/s).
-    fn max_speed(&self) -> Real {
-        self.particles
-            .u
-            .par_iter()
-            .with_min_len(MIN_CHUNK)
-            .map(|u| u.norm_squared())
+                out.acc.norm_squared()
+            })
             .reduce(|| 0.0, Real::max)
             .sqrt()
-    }
-
-    fn limits(&self, max_speed: Real) -> TimeStepLimits {
-        let max_nu = self
-            .stress
-            .par_iter()
-            .with_min_len(MIN_CHUNK)
-            .zip(self.particles.rho.par_iter())
-            .map(|(s, rho)| s.zeta / rho)
-            .reduce(|| 0.0, Real::max);
-        TimeStepLimits::new(&self.numerics, max_speed, self.last_max_acc, max_nu)
     }
 
     fn integrate(&mut self, dt: Real) {
