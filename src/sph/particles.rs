@@ -45,12 +45,42 @@ impl Particles {
 
     /// Reorders every array: entry k becomes old entry `order[k]`. `real` is a scratch array
     /// of reals the caller may use for other things between calls (its contents are lost).
+    /// Two parallel passes, (x, ρ, id) then (u, m): one per array would be five regions, each
+    /// paying the workers' fork and join; one for all would need a second buffer of vectors.
     pub fn permute(&mut self, order: &[u32], scratch: &mut PermuteScratch, real: &mut Vec<Real>) {
-        permute(&mut self.x, order, &mut scratch.v2);
-        permute(&mut self.u, order, &mut scratch.v2);
-        permute(&mut self.rho, order, real);
-        permute(&mut self.m, order, real);
-        permute(&mut self.id, order, &mut scratch.index);
+        use rayon::prelude::*;
+        let n = order.len();
+        scratch.v2.resize(n, Vec2::zeros());
+        scratch.index.resize(n, 0);
+        real.resize(n, 0.0);
+        let (x, rho, id) = (&self.x, &self.rho, &self.id);
+        scratch
+            .v2
+            .par_iter_mut()
+            .with_min_len(PERMUTE_CHUNK)
+            .zip(real.par_iter_mut())
+            .zip(scratch.index.par_iter_mut())
+            .zip(order.par_iter())
+            .for_each(|(((xk, rk), ik), &from)| {
+                let from = from as usize;
+                (*xk, *rk, *ik) = (x[from], rho[from], id[from]);
+            });
+        std::mem::swap(&mut self.x, &mut scratch.v2);
+        std::mem::swap(&mut self.rho, real);
+        std::mem::swap(&mut self.id, &mut scratch.index);
+        let (u, m) = (&self.u, &self.m);
+        scratch
+            .v2
+            .par_iter_mut()
+            .with_min_len(PERMUTE_CHUNK)
+            .zip(real.par_iter_mut())
+            .zip(order.par_iter())
+            .for_each(|((uk, mk), &from)| {
+                let from = from as usize;
+                (*uk, *mk) = (u[from], m[from]);
+            });
+        std::mem::swap(&mut self.u, &mut scratch.v2);
+        std::mem::swap(&mut self.m, real);
     }
 
     /// Keeps the particles for which `keep[k]` is true, in order.
@@ -92,18 +122,8 @@ impl PermuteScratch {
     }
 }
 
-fn permute<T: Copy + Send + Sync>(v: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {
-    use rayon::prelude::*;
-    scratch.clear();
-    let from = &*v;
-    scratch.par_extend(
-        order
-            .par_iter()
-            .with_min_len(256)
-            .map(|&k| from[k as usize]),
-    );
-    std::mem::swap(v, scratch);
-}
+/// Fewest particles a parallel task of [`Particles::permute`] takes.
+const PERMUTE_CHUNK: usize = 256;
 
 /// Keeps `v[k]` where `keep[k]`.
 pub fn retain<T>(v: &mut Vec<T>, keep: &[bool]) {
