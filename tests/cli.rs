@@ -322,6 +322,10 @@ fn missing_files_are_named() {
         "csv = \"profile.csv\"",
     );
     assert_bad(&text, &[], &["profile.csv", "cannot read"]);
+    // The cause is said once: the terrain and scenario errors carry it in their message, not
+    // also as a source that the `{:#}` chain would print again.
+    let (_, stderr) = bad(&text, &[]);
+    assert_eq!(stderr.matches("cannot read").count(), 1, "{stderr}");
 }
 
 #[test]

@@ -27,10 +27,12 @@ use std::path::PathBuf;
 
 /// A file could not be written.
 #[derive(Debug, thiserror::Error)]
-#[error("cannot write {path}: {source}")]
+#[error("cannot write {path}: {cause}")]
 pub struct OutputError {
     pub path: PathBuf,
-    pub source: std::io::Error,
+    /// What went wrong (not named `source`: the message carries it, and a source would print
+    /// it again in `{:#}` chains).
+    pub cause: std::io::Error,
 }
 
 /// A file written line by line and flushed after each write, so that a run that stops keeps
@@ -60,9 +62,9 @@ impl FlushedFile {
 
 impl OutputError {
     pub(crate) fn at(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> Self + '_ {
-        move |source| Self {
+        move |cause| Self {
             path: path.to_path_buf(),
-            source,
+            cause,
         }
     }
 }

@@ -332,7 +332,7 @@ impl Chart {
 pub fn render(svg: &str, stem: &Path) -> Result<(String, Vec<u8>), OutputError> {
     let fail = |message: String| OutputError {
         path: stem.with_extension("png"),
-        source: std::io::Error::other(message),
+        cause: std::io::Error::other(message),
     };
     let mut db = resvg::usvg::fontdb::Database::new();
     db.load_font_data(FONT.to_vec());

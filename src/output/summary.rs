@@ -199,7 +199,7 @@ impl Summary {
     pub fn write(&self, path: &Path) -> Result<(), OutputError> {
         let text = serde_json::to_string_pretty(self).map_err(|e| OutputError {
             path: path.to_path_buf(),
-            source: std::io::Error::other(e),
+            cause: std::io::Error::other(e),
         })?;
         std::fs::write(path, text + "\n").map_err(OutputError::at(path))
     }

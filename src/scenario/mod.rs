@@ -20,10 +20,12 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
     /// The file cannot be read.
-    #[error("cannot read scenario {path}: {source}")]
+    #[error("cannot read scenario {path}: {cause}")]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        // Not named `source`: the message carries it, and a source would print it again in
+        // `{:#}` chains.
+        cause: std::io::Error,
     },
     /// The TOML is malformed or does not match the schema (the message names line and key).
     #[error("{path}: {message}")]
@@ -32,9 +34,9 @@ pub enum ScenarioError {
     #[error("{path}: {message}")]
     Invalid { path: PathBuf, message: String },
     /// The terrain could not be built.
-    #[error("{path}: terrain: {source}")]
+    #[error("{path}: terrain: {cause}")]
     Terrain {
         path: PathBuf,
-        source: crate::terrain::TerrainError,
+        cause: crate::terrain::TerrainError,
     },
 }

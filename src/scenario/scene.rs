@@ -101,7 +101,7 @@ impl Scene {
         };
         let terrain_err = |e| ScenarioError::Terrain {
             path: source.to_path_buf(),
-            source: e,
+            cause: e,
         };
         let t = &scenario.terrain;
         let mut dem_profile = None;

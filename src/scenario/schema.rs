@@ -369,9 +369,9 @@ impl Scenario {
     /// Reads and validates a scenario file. Relative paths inside it are resolved against the
     /// file's folder.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        let text = std::fs::read_to_string(path).map_err(|cause| ScenarioError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         })?;
         let mut scenario = Self::parse(&text, path)?;
         scenario.resolve_files(path.parent().unwrap_or(Path::new(".")));

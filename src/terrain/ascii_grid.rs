@@ -13,9 +13,9 @@ use crate::math::Real;
 /// numbers). A `.prj` beside the file is not read (its CRS, if any, stays unknown).
 pub fn read(path: &Path) -> Result<Grid, TerrainError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| TerrainError::Io {
+    let text = std::fs::read_to_string(path).map_err(|cause| TerrainError::Io {
         path: path.to_path_buf(),
-        source,
+        cause,
     })?;
     parse(&text, &origin)
 }

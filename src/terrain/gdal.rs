@@ -17,7 +17,7 @@ pub fn read(path: &Path) -> Result<Grid, TerrainError> {
     if !path.exists() {
         return Err(TerrainError::Io {
             path: path.to_path_buf(),
-            source: std::io::Error::from(std::io::ErrorKind::NotFound),
+            cause: std::io::Error::from(std::io::ErrorKind::NotFound),
         });
     }
     let ds = gdal::Dataset::open(path).map_err(|e| err(format!("GDAL cannot open it: {e}")))?;

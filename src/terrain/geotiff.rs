@@ -33,9 +33,9 @@ pub fn read(path: &Path) -> Result<Grid, TerrainError> {
         origin: origin.clone(),
         message,
     };
-    let file = File::open(path).map_err(|source| TerrainError::Io {
+    let file = File::open(path).map_err(|cause| TerrainError::Io {
         path: path.to_path_buf(),
-        source,
+        cause,
     })?;
     let mut dec =
         Decoder::new(BufReader::new(file)).map_err(|e| err(format!("not a readable TIFF: {e}")))?;

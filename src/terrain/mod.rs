@@ -53,10 +53,12 @@ pub fn read_dem(path: &Path) -> Result<grid::Grid, TerrainError> {
 #[derive(Debug, thiserror::Error)]
 pub enum TerrainError {
     /// A file could not be read.
-    #[error("cannot read {path}: {source}")]
+    #[error("cannot read {path}: {cause}")]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        // Not named `source`: the message carries it, and a source would print it again in
+        // `{:#}` chains.
+        cause: std::io::Error,
     },
     /// A CSV line is malformed.
     #[error("{origin}, line {line}: {message}")]

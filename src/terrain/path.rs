@@ -29,9 +29,9 @@ pub fn read(path: &Path) -> Result<FlowPath, TerrainError> {
     let text = if ext == "shp" {
         String::new() // binary: read by the shapefile reader
     } else {
-        std::fs::read_to_string(path).map_err(|source| TerrainError::Io {
+        std::fs::read_to_string(path).map_err(|cause| TerrainError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         })?
     };
     let p = match ext.as_str() {
@@ -63,9 +63,9 @@ pub fn read(path: &Path) -> Result<FlowPath, TerrainError> {
 fn read_shapefile(path: &Path, origin: &str) -> Result<FlowPath, TerrainError> {
     use shapefile::Shape;
     let shapes = shapefile::read_shapes(path).map_err(|e| match e {
-        shapefile::Error::IoError(source) => TerrainError::Io {
+        shapefile::Error::IoError(cause) => TerrainError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         },
         other => TerrainError::Raster {
             origin: origin.into(),

@@ -56,9 +56,9 @@ impl Profile {
     /// (x_m, y_m, slope_deg, …, as in the AvaFrame-derived profiles) are ignored.
     pub fn from_csv(path: &Path) -> Result<Self, TerrainError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| TerrainError::Io {
+        let text = std::fs::read_to_string(path).map_err(|cause| TerrainError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         })?;
         let rows =
             super::columns::read_two(&text, &origin, ("s", &["s_m", "s"]), ("z", &["z_m", "z"]))?;

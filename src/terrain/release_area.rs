@@ -18,9 +18,9 @@ pub fn s_range(file: &Path, samples: &[Sample]) -> Result<(Real, Real), TerrainE
         line: 0,
         message,
     };
-    let text = std::fs::read_to_string(file).map_err(|source| TerrainError::Io {
+    let text = std::fs::read_to_string(file).map_err(|cause| TerrainError::Io {
         path: file.to_path_buf(),
-        source,
+        cause,
     })?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| TerrainError::Csv {
         origin: origin.clone(),
