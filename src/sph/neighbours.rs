@@ -178,18 +178,16 @@ fn fill_cells(
         );
         return;
     }
-    let mut cell = None;
-    let mut prev: Option<(u32, u32)> = None;
+    // Cells started so far in this share; a share begins with a column, hence with a cell.
+    let mut cells = 0;
     for (k, &[c, r, i]) in (p0..p1).zip(&sorted[p0..p1]) {
-        if prev != Some((c, r)) {
-            let local = cell.map_or(0, |l| l + 1);
-            out.row[local] = r;
-            out.column[local] = c;
-            out.start[local] = k as u32;
-            cell = Some(local);
-            prev = Some((c, r));
+        if k == p0 || sorted[k - 1][..2] != [c, r] {
+            out.row[cells] = r;
+            out.column[cells] = c;
+            out.start[cells] = k as u32;
+            cells += 1;
         }
-        out.particle_cell[k - p0] = (first_cell + cell.unwrap_or(0)) as u32;
+        out.particle_cell[k - p0] = (first_cell + cells - 1) as u32;
         out.order[k - p0] = i;
     }
 }
