@@ -577,6 +577,20 @@ fn run(
                 s.guards.viscosity_capped_particle_steps, zeta
             );
         }
+        if let Some(c) = &s.terrain_cut {
+            let [a, b] = c.kept_m;
+            if c.influenced {
+                eprintln!("  terrain.keep = [{a}, {b}] m influenced the run:");
+                for sign in &c.signs {
+                    eprintln!("    {sign}");
+                }
+            } else {
+                eprintln!(
+                    "  terrain.keep = [{a}, {b}] m: no sign that the cut influenced the run (no outflow through a cut end, no end wall at a cut end loaded, every dead zone downstream of s = {:.4} m)",
+                    c.dead_zone_limit_m
+                );
+            }
+        }
         eprintln!("  results in {}", out_dir.display());
     }
     if !no_report {

@@ -14,6 +14,7 @@ use std::time::Instant;
 
 use crate::math::Real;
 use crate::measure::column::{ApproachFlow, approach_flow};
+use crate::measure::cut::{CutRun, cut_influence};
 use crate::measure::dead_zone::{DeadZone, dead_zone};
 use crate::measure::envelope::Envelopes;
 use crate::measure::impact::{StructureLoad, structure_loads};
@@ -283,6 +284,16 @@ fn run_in_pool(
             &dead_history,
             rest_speed,
         ),
+        terrain_cut: derived.terrain_cut.map(|cut| {
+            cut_influence(&CutRun {
+                cut,
+                support: derived.support_m,
+                inlet_end: derived.inflow.as_ref().map(|f| f.s_end_m),
+                outflow: (counts.outflow_upstream, counts.outflow_downstream),
+                loads: &load_history,
+                dead_zones: &dead_history,
+            })
+        }),
         guards: Guards {
             wall_guard: last.wall_guard,
             escaped: counts.escaped,

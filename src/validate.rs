@@ -740,10 +740,19 @@ impl Validator {
             probes.numbers("w1_velocity_m_s"),
         );
         let g = 9.81;
+        // The stream's body arrives when the wall carries half the inlet's momentum flux q V
+        // (the thin tongue ahead of its front loads it far less); tests/structures.rs reads
+        // the same window.
+        let momentum_flux = ran
+            .summary
+            .derived
+            .inflow
+            .as_ref()
+            .map_or(Real::NAN, |i| i.mass_rate_kg_per_s_m * i.speed_m_s);
         let t_a = t
             .iter()
             .zip(&f)
-            .find(|(_, f)| **f > 1.0)
+            .find(|(_, f)| **f > 0.5 * momentum_flux)
             .map_or(Real::NAN, |(t, _)| *t);
         let window: Vec<usize> = (0..t.len())
             .filter(|&k| t[k] >= t_a + 0.05 && t[k] <= t_a + 3.0 / g)

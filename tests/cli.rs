@@ -303,6 +303,39 @@ fn release_outside_the_terrain_is_rejected() {
 }
 
 #[test]
+fn a_kept_range_outside_the_profile_or_its_contents_is_rejected() {
+    let keep = |range: &str| TINY.replace("[material]", &format!("keep = {range}\n[material]"));
+    assert_bad(
+        &keep("[0.5, 0.2]"),
+        &[],
+        &["s.toml", "terrain.keep = [0.5, 0.2]", "s_from < s_to"],
+    );
+    assert_bad(
+        &keep("[0.0, 1.5]"),
+        &[],
+        &[
+            "terrain.keep = [0, 1.5]",
+            "within the profile's chainage, 0 m to 1 m",
+        ],
+    );
+    // The release lies above the kept start: the terrain it stands on was cut off.
+    assert_bad(
+        &keep("[0.1, 1.0]"),
+        &[],
+        &[
+            "release[1]",
+            "outside the terrain, which runs from s = 0.1 m",
+        ],
+    );
+    // The structure stands below the kept end.
+    assert_bad(
+        &keep("[0.0, 0.7]"),
+        &[],
+        &["structure[1]", "inside the profile (0 m to 0.7 m)"],
+    );
+}
+
+#[test]
 fn release_inside_a_wall_is_rejected() {
     assert_bad(
         &TINY.replace("s_start = 0.05\ns_end = 0.25", "s_start = 0.7\ns_end = 0.9"),

@@ -4,26 +4,41 @@
 mod common;
 
 use common::data_rows;
+use talus::run::RunOutcome;
 use talus::validate::STREAM_ON_TALL_WALL;
 
-#[test]
-fn a_steady_stream_turned_by_a_tall_wall_loads_it_with_its_momentum_flux() {
-    let (outcome, dir) = common::run(STREAM_ON_TALL_WALL, 2);
-    assert!(outcome.failure.is_none(), "{:?}", outcome.failure);
-    let loads = data_rows(&std::fs::read_to_string(dir.path().join("structures.csv")).unwrap());
-    let probes = data_rows(&std::fs::read_to_string(dir.path().join("probes.csv")).unwrap());
+/// The stream on the wall as a control volume sees it while the wall turns it.
+struct TurnedStream {
+    /// Mean normal force on the wall over the window (N/m).
+    force: f64,
+    /// Mean depth, density and velocity at the probe over the window.
+    h: f64,
+    rho: f64,
+    v: f64,
+    /// The window (s).
+    window: (f64, f64),
+}
+
+/// The wall force of a stream turned by a tall wall, over the window between the stream's
+/// arrival and its fall-back, and the approaching flow at the probe over the same window.
+fn turned_stream(outcome: &RunOutcome, dir: &std::path::Path) -> TurnedStream {
+    let loads = data_rows(&std::fs::read_to_string(dir.join("structures.csv")).unwrap());
+    let probes = data_rows(&std::fs::read_to_string(dir.join("probes.csv")).unwrap());
     assert_eq!(loads.len(), probes.len());
-    // The stream reaches the wall at t_a; it is turned up the wall and, rising against gravity
-    // at V, starts to fall back onto the wall's foot after about V/g. In between the stream
-    // arriving at the probe is steady and the wall turns it fully: the momentum balance of a
-    // control volume around the wall gives F = ρ h V² + ½ ρ g cos θ h² (DESIGN.md §4).
-    // The first 0.05 s after arrival (the surge's front and its impact) are left out.
-    let g = 9.81;
+    // The stream's body reaches the wall at t_a, when the wall carries half the inlet's
+    // momentum flux q V: the thin, fast tongue that runs ahead of a stream's front (0.7 mm
+    // deep at 3.6 m/s, 0.07 s ahead of the body after 1 m of bed) loads it far less. The
+    // stream is turned up the wall and, rising against gravity at V, starts to fall back onto
+    // the wall's foot after about V/g. In between the stream arriving at the probe is steady
+    // and the wall turns it fully. The first 0.05 s after arrival (the surge's impact) are
+    // left out.
+    let inlet = outcome.summary.derived.inflow.as_ref().expect("an inflow");
+    let momentum_flux = inlet.mass_rate_kg_per_s_m * inlet.speed_m_s;
     let t_a = loads
         .iter()
-        .find(|r| r[3] > 1.0)
+        .find(|r| r[3] > 0.5 * momentum_flux)
         .expect("the stream arrives")[0];
-    let (t0, t1) = (t_a + 0.05, t_a + 3.0 / g);
+    let (t0, t1) = (t_a + 0.05, t_a + 3.0 / G);
     let window: Vec<usize> = (0..loads.len())
         .filter(|&i| loads[i][0] >= t0 && loads[i][0] <= t1)
         .collect();
@@ -31,36 +46,181 @@ fn a_steady_stream_turned_by_a_tall_wall_loads_it_with_its_momentum_flux() {
     let mean =
         |f: &dyn Fn(usize) -> f64| window.iter().map(|&i| f(i)).sum::<f64>() / window.len() as f64;
     // structures.csv: t, fx, fz, normal, particles, pmax; probes.csv: t, depth, density, v, Fr.
-    let force = mean(&|i| loads[i][3]);
-    let (h, rho, v) = (
-        mean(&|i| probes[i][1]),
-        mean(&|i| probes[i][2]),
-        mean(&|i| probes[i][3]),
-    );
+    TurnedStream {
+        force: mean(&|i| loads[i][3]),
+        h: mean(&|i| probes[i][1]),
+        rho: mean(&|i| probes[i][2]),
+        v: mean(&|i| probes[i][3]),
+        window: (t0, t1),
+    }
+}
+
+const G: f64 = 9.81;
+
+impl TurnedStream {
+    /// The momentum balance of a control volume around the wall: F = ρ h V² + ½ ρ g h²
+    /// (DESIGN.md §4), from the probe's h, ρ, V.
+    fn momentum_balance(&self) -> f64 {
+        self.rho * self.h * self.v * self.v + 0.5 * self.rho * G * self.h * self.h
+    }
+
+    /// Asserts the wall force within the issue's band (10 %) of the momentum balance, and k
+    /// within 10 % of 1 + 1/(2Fr²); returns the force's relative difference.
+    fn assert_balanced(&self, what: &str) -> f64 {
+        let expected = self.momentum_balance();
+        let rel = (self.force - expected) / expected;
+        eprintln!(
+            "{what}: F = {:.1} N/m over {:.2}–{:.2} s, ρhv² + ½ρgh² = {expected:.1} N/m ({:+.1} %)",
+            self.force,
+            self.window.0,
+            self.window.1,
+            100.0 * rel
+        );
+        // The issue's band: 10 %.
+        assert!(
+            rel.abs() < 0.10,
+            "{what}: F = {:.1} N/m against {expected:.1} N/m",
+            self.force
+        );
+        let froude = self.v / (G * self.h).sqrt();
+        let k = self.force / self.h / (self.rho * self.v * self.v);
+        let k_balance = 1.0 + 1.0 / (2.0 * froude * froude);
+        assert!(
+            ((k - k_balance) / k_balance).abs() < 0.10,
+            "{what}: k = {k:.3} against 1 + 1/(2Fr²) = {k_balance:.3}"
+        );
+        rel
+    }
+}
+
+#[test]
+fn a_steady_stream_turned_by_a_tall_wall_loads_it_with_its_momentum_flux() {
+    let (outcome, dir) = common::run(STREAM_ON_TALL_WALL, 2);
+    assert!(outcome.failure.is_none(), "{:?}", outcome.failure);
+    let stream = turned_stream(&outcome, dir.path());
     // The probe sees the stream the inlet makes: 3 cm at 3 m/s (one particle layer, Δx/h = 17 %,
     // is the resolution of the depth; the speed is prescribed at the inlet).
     assert!(
-        (h - 0.03).abs() < 0.005 && (v - 3.0).abs() < 0.1,
-        "h = {h}, v = {v}"
+        (stream.h - 0.03).abs() < 0.005 && (stream.v - 3.0).abs() < 0.1,
+        "h = {}, v = {}",
+        stream.h,
+        stream.v
     );
-    let expected = rho * h * v * v + 0.5 * rho * g * h * h;
-    let rel = (force - expected) / expected;
+    stream.assert_balanced("the stream on a tall wall");
+}
+
+/// The stream on the tall wall with 1.0 m of bed above the wall instead of 0.4 m.
+fn long_stream_on_tall_wall() -> String {
+    let long = STREAM_ON_TALL_WALL
+        .replace("[0.6, 0.0]]", "[1.2, 0.0]]")
+        .replace("s = 0.4\n", "s = 1.0\n")
+        .replace("time = 0.5", "time = 0.75");
+    assert!(
+        long.contains("[1.2, 0.0]]") && long.contains("s = 1.0\n") && long.contains("time = 0.75")
+    );
+    long
+}
+
+#[test]
+fn a_stream_fed_at_a_cut_loads_the_wall_as_on_the_whole_profile_for_less_work() {
+    // On the frictionless flat bed the inviscid stream keeps its depth and speed, so the bed
+    // above the probe influences nothing at the wall: a scene may keep only the last 0.4 m
+    // above the wall (terrain.keep) and feed the same stream there.
+    let whole = long_stream_on_tall_wall();
+    let cut = whole
+        .replace(
+            "upstream_wall = 0.1\n",
+            "upstream_wall = 0.1\nkeep = [0.6, 1.2]\n",
+        )
+        .replace("time = 0.75", "time = 0.45");
+    assert!(cut.contains("keep = [0.6, 1.2]") && cut.contains("time = 0.45"));
+    let (a, dir_a) = common::run(&whole, 2);
+    let (b, dir_b) = common::run(&cut, 2);
+    assert!(a.failure.is_none() && b.failure.is_none());
+    assert!(a.summary.terrain_cut.is_none());
+    let check = b.summary.terrain_cut.as_ref().expect("the cut is checked");
+    assert!(!check.influenced, "{:?}", check.signs);
+    assert_eq!(check.kept_m, [0.6, 1.2]);
+    assert_eq!(check.profile_m, [0.0, 1.2]);
+    let inlet = b.summary.derived.inflow.as_ref().unwrap();
+    assert!(
+        (inlet.s_m - 0.605).abs() < 1e-12,
+        "the inlet stands at the kept start + Δx"
+    );
+    let (fa, fb) = (
+        turned_stream(&a, dir_a.path()),
+        turned_stream(&b, dir_b.path()),
+    );
+    // Both meet the momentum balance of their own approaching flow, within the same band,
+    // and the two approaching flows are the same stream (the depth to a particle layer, the
+    // speed to the probe's resolution of the first test).
+    fa.assert_balanced("whole profile");
+    fb.assert_balanced("cut at s = 0.6 m");
+    assert!((fa.h - fb.h).abs() < 0.005 && (fa.v - fb.v).abs() < 0.1);
+    // The cut run carries 0.4 m of stream instead of 1.0 m, and is loaded 0.2 s sooner.
+    let (pa, pb) = (a.summary.run.particle_steps, b.summary.run.particle_steps);
     eprintln!(
-        "F = {force:.1} N/m over {t0:.2}–{t1:.2} s, ρhv² + ½ρgh² = {expected:.1} N/m ({:+.1} %)",
-        100.0 * rel
+        "particle-steps: whole {pa}, cut {pb} ({:.0} %); forces {:.1} and {:.1} N/m",
+        100.0 * pb as f64 / pa as f64,
+        fa.force,
+        fb.force
     );
-    // The issue's band: 10 %.
+    assert!(2 * pb < pa, "{pb} particle-steps on the cut against {pa}");
+}
+
+#[test]
+fn material_crossing_a_cut_end_is_reported_as_its_influence() {
+    // A water column released in the middle of a flat bed spreads both ways; the kept start
+    // is 5 cm above it, which its front passes within a tenth of a second.
+    let base = r#"[terrain]
+points = [[0.0, 0.0], [1.0, 0.0]]
+KEEP
+[material]
+density = 1000.0
+rheology = { kind = "newtonian" }
+[numerics]
+dx = 0.01
+sound_speed = 20.0
+[[release]]
+s_start = 0.45
+s_end = 0.55
+thickness = 0.1
+[end]
+time = 0.15
+[output]
+interval = 0.01
+snapshot_every = 0
+"#;
+    let check = |terrain: &str| {
+        let (outcome, _dir) = common::run(&base.replace("KEEP", terrain), 1);
+        outcome.summary.terrain_cut.expect("the cut is checked")
+    };
+    let open = check("keep = [0.4, 1.0]");
     assert!(
-        rel.abs() < 0.10,
-        "F = {force:.1} N/m against {expected:.1} N/m"
+        open.influenced && open.outflow_at_kept_start > 0,
+        "{open:?}"
     );
-    let froude = v / (g * h).sqrt();
-    let k = force / h / (rho * v * v);
-    let k_balance = 1.0 + 1.0 / (2.0 * froude * froude);
     assert!(
-        ((k - k_balance) / k_balance).abs() < 0.10,
-        "k = {k:.3} against 1 + 1/(2Fr²) = {k_balance:.3}"
+        open.signs[0].contains("kept start s = 0.4 m"),
+        "{:?}",
+        open.signs
     );
+    // The whole profile's far end is not a cut: nothing there counts.
+    assert_eq!(open.outflow_at_kept_end, 0);
+    let walled = check("keep = [0.4, 1.0]\nupstream_wall = 0.2");
+    assert!(
+        walled.influenced && walled.outflow_at_kept_start == 0,
+        "{walled:?}"
+    );
+    assert!(
+        walled.signs[0].contains("upstream end wall"),
+        "{:?}",
+        walled.signs
+    );
+    // Kept far enough up that the front does not reach it in 0.15 s (it spreads at about
+    // 2√(g h₀) = 2 m/s: 0.3 m), the cut leaves no trace.
+    let far = check("keep = [0.05, 1.0]\nupstream_wall = 0.2");
+    assert!(!far.influenced, "{:?}", far.signs);
 }
 
 #[test]

@@ -6,6 +6,7 @@ use proptest::prelude::*;
 use talus::terrain::extract::{extract, simplify};
 use talus::terrain::grid::Grid;
 use talus::terrain::path::{FlowPath, read as read_path};
+use talus::terrain::profile::Profile;
 use talus::terrain::{TerrainError, ascii_grid, read_dem};
 
 fn data(rel: &str) -> PathBuf {
@@ -513,4 +514,21 @@ fn gdal_and_the_pure_rust_readers_agree() {
             assert!((a.is_nan() && b.is_nan()) || a == b, "{file}: {a} vs {b}");
         }
     }
+}
+
+#[test]
+fn a_kept_range_cuts_the_profile_and_keeps_its_chainage() {
+    let p = Profile::new(&[(0.0, 10.0), (1.0, 9.0), (2.0, 8.5), (3.0, 8.5)], "test").unwrap();
+    // Cut inside segments: the end vertices lie on the profile, the inner ones are kept.
+    let c = p.clipped(0.5, 2.25);
+    assert_eq!(c.s, vec![0.5, 1.0, 2.0, 2.25]);
+    assert_eq!(c.z, vec![9.5, 9.0, 8.5, 8.5]);
+    // Cut at vertices: they are kept exactly, with no zero-length segment beside them.
+    let v = p.clipped(1.0, 3.0);
+    assert_eq!(v.s, vec![1.0, 2.0, 3.0]);
+    assert_eq!(v.z, vec![9.0, 8.5, 8.5]);
+    // Within one segment.
+    let one = p.clipped(0.25, 0.75);
+    assert_eq!(one.s, vec![0.25, 0.75]);
+    assert_eq!(one.z, vec![9.75, 9.25]);
 }

@@ -8,8 +8,10 @@
 //!   at a probe (depth, density, depth-averaged velocity, Froude number).
 //! - [`dead_zone`]: near-rest material against a structure: its length and height.
 //! - [`velocity_profile`]: velocity profiles normal to the bed at stations.
+//! - [`cut`]: whether cutting the profile (`terrain.keep`) influenced the run.
 
 pub mod column;
+pub mod cut;
 pub mod dead_zone;
 pub mod envelope;
 pub mod flow;

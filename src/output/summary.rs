@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use super::OutputError;
 use crate::math::Real;
+use crate::measure::cut::CutInfluence;
 use crate::measure::runout::Runout;
 use crate::scenario::scene::DerivedNumerics;
 
@@ -45,6 +46,10 @@ pub struct Summary {
     /// The load on each structure and end wall (from `structures.csv`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub structures: Vec<StructureSummary>,
+    /// When `terrain.keep` cut the profile: whether the cut influenced the run, with every
+    /// sign found (`measure::cut`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub terrain_cut: Option<CutInfluence>,
     /// Derived numerics at the start.
     pub derived: DerivedNumerics,
     /// Machine-dependent figures of the run.

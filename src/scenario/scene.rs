@@ -15,6 +15,11 @@ use crate::sph::timestep::TimeStepLimits;
 use crate::terrain::profile::Profile;
 use crate::terrain::walls::{ConvexPolygon, WallOwner, Walls};
 
+/// Name of the wall closing the profile's upstream end (`terrain.upstream_wall`).
+pub const UPSTREAM_END_WALL: &str = "upstream end wall";
+/// Name of the wall closing the profile's downstream end (`terrain.downstream_wall`).
+pub const DOWNSTREAM_END_WALL: &str = "downstream end wall";
+
 /// Derived numbers shown at the start of a run and kept in its summary.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DerivedNumerics {
@@ -37,6 +42,30 @@ pub struct DerivedNumerics {
     /// The inlet, when an inflow feeds the scene.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub inflow: Option<InflowDerived>,
+    /// The profile's cut, when `terrain.keep` keeps only part of it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub terrain_cut: Option<TerrainCut>,
+}
+
+/// The part of the profile kept by `terrain.keep`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TerrainCut {
+    /// Chainage range of the whole profile (m).
+    pub profile_m: [Real; 2],
+    /// Chainage range kept (m).
+    pub kept_m: [Real; 2],
+}
+
+impl TerrainCut {
+    /// Whether the upstream end was cut (the kept start lies below the profile's start).
+    pub fn cuts_upstream(&self) -> bool {
+        self.kept_m[0] > self.profile_m[0]
+    }
+
+    /// Whether the downstream end was cut.
+    pub fn cuts_downstream(&self) -> bool {
+        self.kept_m[1] < self.profile_m[1]
+    }
 }
 
 /// The inlet as built.
@@ -54,6 +83,8 @@ pub struct InflowDerived {
     pub s_m: Real,
     /// Buffer length along the bed (m).
     pub buffer_length_m: Real,
+    /// Chainage of the buffer's downstream edge, where injected particles become free (m).
+    pub s_end_m: Real,
 }
 
 /// A profile made from a DEM and a path.
@@ -174,6 +205,22 @@ impl Scene {
                 r.s_end = b;
             }
         }
+        let (whole_s0, whole_s1) = profile.s_range();
+        let (profile, cut) = match scenario.terrain.keep {
+            Some([from, to]) => {
+                if from < whole_s0 || to > whole_s1 {
+                    return Err(invalid(format!(
+                        "terrain.keep = [{from}, {to}] m must lie within the profile's chainage, {whole_s0} m to {whole_s1} m"
+                    )));
+                }
+                let cut = TerrainCut {
+                    profile_m: [whole_s0, whole_s1],
+                    kept_m: [from, to],
+                };
+                (profile.clipped(from, to), Some(cut))
+            }
+            None => (profile, None),
+        };
         let numerics = scenario.numerics.clone();
         let (dx, h) = (numerics.dx, numerics.h());
         let support = 2.0 * h;
@@ -222,12 +269,8 @@ impl Scene {
         }
         let end_thickness = 2.0 * support;
         let ends = [
-            (true, scenario.terrain.upstream_wall, "upstream end wall"),
-            (
-                false,
-                scenario.terrain.downstream_wall,
-                "downstream end wall",
-            ),
+            (true, scenario.terrain.upstream_wall, UPSTREAM_END_WALL),
+            (false, scenario.terrain.downstream_wall, DOWNSTREAM_END_WALL),
         ];
         for (upstream, height, name) in ends {
             if let Some(height) = height {
@@ -426,6 +469,7 @@ impl Scene {
                 speed_m_s: f.speed,
                 s_m: f.origin.x,
                 buffer_length_m: f.length(),
+                s_end_m: f.origin.x + f.length() * f.along.x,
             };
             solver.set_inflow(f);
             d
@@ -440,6 +484,7 @@ impl Scene {
             wall_segments,
             dem_profile,
             inflow: inflow_derived,
+            terrain_cut: cut,
         };
         Ok(Self {
             scenario,

@@ -97,6 +97,14 @@ pub struct TerrainConfig {
     /// Height (m) of a vertical wall closing the downstream end. Default: open.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub downstream_wall: Option<Real>,
+    /// Chainage range `[s_from, s_to]` (m) of the profile to keep: the terrain outside it is
+    /// cut off, and the end walls (or the open ends' outflow) stand at the kept ends. Chainage
+    /// keeps the whole profile's origin, so results compare with a run on the whole profile.
+    /// An inflow at the kept start stands in for the flow from upstream; the summary says
+    /// whether the cut influenced the result (material leaving through a cut end, a dead zone
+    /// reaching the kept start). Default: the whole profile.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub keep: Option<[Real; 2]>,
 }
 
 /// The material (`[material]`).
@@ -446,6 +454,13 @@ impl Scenario {
                 positive(&format!("terrain.{key}"), v)?;
             }
         }
+        if let Some([a, b]) = t.keep
+            && !(a.is_finite() && b.is_finite() && a < b)
+        {
+            return Err(format!(
+                "terrain.keep = [{a}, {b}]: expected [s_from, s_to] with s_from < s_to (m)"
+            ));
+        }
         positive("material.density", self.material.density)?;
         self.material.rheology.validate()?;
         validate_friction("bed.friction", &self.bed.friction)?;
@@ -533,11 +548,13 @@ impl Scenario {
             }
             if self.terrain.upstream_wall.is_some()
                 || self.terrain.downstream_wall.is_some()
+                || self.terrain.keep.is_some()
                 || !self.structures.is_empty()
                 || self.inflow.is_some()
             {
                 return Err(
-                    "periodic: a periodic strip has no end walls, structures or inflow".into(),
+                    "periodic: a periodic strip has no end walls, kept range, structures or inflow"
+                        .into(),
                 );
             }
         }

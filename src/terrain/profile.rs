@@ -88,6 +88,30 @@ impl Profile {
         (self.s[0], self.s[self.s.len() - 1])
     }
 
+    /// The part of the profile between chainages `from` and `to` (m), which must lie inside
+    /// it with `from < to`: the vertices strictly between them, and end vertices on the
+    /// profile at `from` and `to` (a vertex there is kept as it is). Chainage is unchanged.
+    pub fn clipped(&self, from: Real, to: Real) -> Self {
+        let (a, b) = self.s_range();
+        debug_assert!(a <= from && from < to && to <= b);
+        // A vertex at a kept end keeps its elevation exactly.
+        let at = |s: Real| match self.s.iter().position(|&v| v == s) {
+            Some(k) => self.z[k],
+            None => self.z_at(s).unwrap_or(self.z[self.segment_at(s)]),
+        };
+        let mut s = vec![from];
+        let mut z = vec![at(from)];
+        for (&sk, &zk) in self.s.iter().zip(&self.z) {
+            if sk > from && sk < to {
+                s.push(sk);
+                z.push(zk);
+            }
+        }
+        s.push(to);
+        z.push(at(to));
+        Self { s, z }
+    }
+
     /// Number of segments.
     pub fn segments(&self) -> usize {
         self.s.len() - 1
