@@ -1,5 +1,7 @@
 //! The cell list against the O(N²) oracle.
 
+mod common;
+
 use proptest::prelude::*;
 use talus::math::{Vec2, vec2};
 use talus::sph::neighbours::{pairs_brute_force, pairs_cell_list};
@@ -124,5 +126,32 @@ proptest! {
         for threads in [3, 7] {
             prop_assert_eq!(&built(threads), &one);
         }
+    }
+}
+
+#[test]
+fn the_solver_holds_at_most_300_bytes_a_particle() {
+    // Issue 6's bound, on the bench's two cases at 10 000 particles, built and after a few
+    // steps (the cell arrays are sized then). Before the release cloud was shrunk after its
+    // pushes and the cell arrays grown snugly, the granular block held 294 B from the lattice
+    // and 300.6 B flowing at 20 000 particles.
+    for (case, toml) in [
+        ("dam break", talus::bench::dam_break_scenario(10_000)),
+        ("granular", talus::bench::granular_scenario(10_000)),
+    ] {
+        let mut scene = common::scene(&toml);
+        let solver = &mut scene.solver;
+        let n = solver.particles().len();
+        assert_eq!(
+            solver.particles().heap_bytes(),
+            n * 52,
+            "{case}: 52 B a particle"
+        );
+        solver.evaluate();
+        for _ in 0..5 {
+            solver.step(f64::INFINITY).expect("the bench case steps");
+        }
+        let per = solver.heap_bytes() as f64 / n as f64;
+        assert!(per <= 300.0, "{case}: {per:.1} B a particle");
     }
 }

@@ -316,9 +316,9 @@ impl CellList {
             self.column_cells[c + 1] += self.column_cells[c];
         }
         let cells = self.column_cells[columns] as usize;
-        self.cell_row.resize(cells, 0);
-        self.cell_column.resize(cells, 0);
-        self.cell_start.resize(cells + 1, 0);
+        resize_snug(&mut self.cell_row, cells, 0);
+        resize_snug(&mut self.cell_column, cells, 0);
+        resize_snug(&mut self.cell_start, cells + 1, 0);
         self.cell_start[cells] = n as u32;
         self.particle_cell.resize(n, 0);
         self.order.resize(n, 0);
@@ -336,7 +336,7 @@ impl CellList {
         );
         // Neighbourhood ranges of each occupied cell, the cells in parallel.
         self.cell_ranges.clear();
-        self.cell_ranges.resize(cells, [(0, 0); 3]);
+        resize_snug(&mut self.cell_ranges, cells, [(0, 0); 3]);
         self.cell_shift.clear();
         let columns = self.columns as i64;
         let (period, column_cells, cell_row, cell_column, cell_start) = (
@@ -535,6 +535,16 @@ impl CellList {
             + self.share_count.capacity() * 4
             + self.share_bounds.capacity() * 16
     }
+}
+
+/// Resizes `v` to `n` entries; when it must grow, to an eighth more than `n` rather than
+/// `Vec::resize`'s doubling, so that arrays sized by the occupied cells, a count that creeps up
+/// as a flow spreads, do not hold twice what they need.
+fn resize_snug<T: Clone>(v: &mut Vec<T>, n: usize, fill: T) {
+    if n > v.capacity() {
+        v.reserve_exact(n + n / 8 - v.len());
+    }
+    v.resize(n, fill);
 }
 
 /// The x shift (m) of range `slot` of occupied cell `cell`: 0 without a period (no shifts kept).

@@ -97,6 +97,16 @@ impl Particles {
         self.m.iter().sum()
     }
 
+    /// Gives back capacity beyond the particles held: a cloud filled by pushes (the release
+    /// blocks) holds up to twice what it needs.
+    pub fn shrink_to_fit(&mut self) {
+        self.x.shrink_to_fit();
+        self.u.shrink_to_fit();
+        self.rho.shrink_to_fit();
+        self.m.shrink_to_fit();
+        self.id.shrink_to_fit();
+    }
+
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
         self.x.capacity() * 16

@@ -324,6 +324,8 @@ impl Solver {
         };
         let last_max_acc = numerics.gravity;
         let wall_friction = walls.owners.iter().map(|o| o.friction).collect();
+        let mut particles = particles;
+        particles.shrink_to_fit();
         let n = particles.len();
         Self {
             gravity: vec2(0.0, -numerics.gravity),
