@@ -793,21 +793,39 @@ impl Validator {
         let runs: Vec<(String, String)> = slopes
             .iter()
             .map(|&slope| {
-                let toml = flume(slope, None, FlumeModel::MohrCoulombCoulombBed, &self.flume);
+                let toml = flume(
+                    slope,
+                    None,
+                    FlumeModel::MohrCoulombCoulombBed,
+                    &self.flume,
+                    SLOPES_WINDOW,
+                );
                 (format!("flume_slope_{slope}"), toml)
             })
             .collect();
-        let mut flow = Vec::new();
+        let [w0, w1] = SLOPES_WINDOW;
+        let (mut flow, mut gathering) = (Vec::new(), Vec::new());
         for (slope, ran) in slopes.into_iter().zip(self.run_all(&runs)) {
-            let (h, u) = station_flow(&ran?, self.flume.dx)?;
+            let ran = ran?;
+            let (h, u) = station_flow(&ran, self.flume.dx)?;
             flow.push((slope, h, u));
+            // The rate at which mass gathers in the flume over the window: 0 once steady.
+            let series = ran.table("flume_slopes", "timeseries.csv")?;
+            let (t, m) = (series.numbers("t_s"), series.numbers("mass_kg_per_m"));
+            let at = |time: Real| {
+                t.iter()
+                    .position(|&x| x >= time - 1e-9)
+                    .map_or(Real::NAN, |k| m[k])
+            };
+            gathering.push((slope, (at(w1) - at(w0)) / (w1 - w0)));
         }
         let depth: Vec<(Real, Real)> = flow.iter().map(|&(s, h, _)| (s, h)).collect();
         let falls = depth.windows(2).all(|w| w[1].1 <= w[0].1);
         self.checks.push(Check {
             case: "flume_slopes".into(),
-            quantity: "depth at rest density 1.2 m down the bed, mean over 2–2.5 s, against slope (Fig. 3)"
-                .into(),
+            quantity: format!(
+                "depth at rest density 1.2 m down the bed, mean over {w0}–{w1} s, against slope (Fig. 3)"
+            ),
             reference: "the paper: 1–2 cm, falling with slope".into(),
             result: flow
                 .iter()
@@ -836,7 +854,9 @@ impl Validator {
             });
         self.checks.push(Check {
             case: "flume_slopes".into(),
-            quantity: "mass flux through the station ρ₀ h ū, mean over 2–2.5 s (kg/(s·m))".into(),
+            quantity: format!(
+                "mass flux through the station ρ₀ h ū, mean over {w0}–{w1} s (kg/(s·m))"
+            ),
             reference: format!("the inflow: {q_in:.1} kg/(s·m)"),
             result: q
                 .iter()
@@ -845,8 +865,28 @@ impl Validator {
                 .join(", "),
             difference: format!("{:+.0} … {:+.0} %", 100.0 * low, 100.0 * high),
             // Not banded: the station passes less than the inflow while mass still gathers
-            // upstream of it, which a 2.5 s run does not outlast on the gentler slopes.
+            // upstream of it (SLOPES_WINDOW), which a 4 s run does not outlast.
             band: "reported: equal to the inflow once the stream upstream is steady".into(),
+            pass: None,
+            options: format!(
+                "{}; {}",
+                FlumeModel::MohrCoulombCoulombBed.describe(),
+                self.flume.describe()
+            ),
+        });
+        self.checks.push(Check {
+            case: "flume_slopes".into(),
+            quantity: format!(
+                "mass gathering in the flume, change of its mass over {w0}–{w1} s (kg/(s·m))"
+            ),
+            reference: "steady flow: 0".into(),
+            result: gathering
+                .iter()
+                .map(|(s, r)| format!("{s}°: {r:+.2}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            difference: String::new(),
+            band: "reported: how far from steady the compared streams are".into(),
             pass: None,
             options: format!(
                 "{}; {}",
@@ -874,6 +914,7 @@ impl Validator {
                     Some(h_obs),
                     FlumeModel::MohrCoulombCoulombBed,
                     &self.flume,
+                    FLUME_WINDOW,
                 );
                 (format!("flume_weir_{}mm", 1000.0 * h_obs), toml)
             })
@@ -931,7 +972,7 @@ impl Validator {
         let runs: Vec<(String, String)> = models
             .iter()
             .map(|&model| {
-                let toml = flume(30.0, Some(0.01), model, &self.flume);
+                let toml = flume(30.0, Some(0.01), model, &self.flume, FLUME_WINDOW);
                 (format!("flume_option_{}", model.key()), toml)
             })
             .collect();
@@ -1249,13 +1290,29 @@ const FLOWING_FILL: Real = 0.1;
 /// loading (s): 25 samples at the flume's 0.01 s output interval, enough for a mean with a
 /// standard error.
 const IMPACT_WINDOW: Real = 0.25;
-/// The window over which the flume's profiles and the pressure plateau are averaged (s).
+/// The window over which the flume's profiles and the pressure plateau are averaged (s); the
+/// runs with a weir end with it.
 const FLUME_WINDOW: [Real; 2] = [2.0, 2.5];
+/// The window of the flume without an obstacle (Fig. 3), at the end of a 4 s run (s). Under the
+/// paper's model with a Coulomb bed no slope of 29–33° holds a steady uniform flow (tan θ
+/// exceeds both tan δ and sin φ): material gathers in a slow layer on the bed, fastest on the
+/// gentlest slopes, and the stream at the station deepens and slows for seconds. The slopes are
+/// compared as late as the run allows, where the station's flux is nearest the inflow: over
+/// 2–2.5 s it passed 80–93 % of it and 29° read 0.4 % shallower than 30°; over 3.5–4 s (29°
+/// and 30°, measured at 8e0a7c4) 93–95 %, 3.02 against 2.85 mm.
+const SLOPES_WINDOW: [Real; 2] = [3.5, 4.0];
 
 /// The founding paper's flume (2 m, fed at 0.35 kg/s over 5 cm) at `slope`, with a weir of
-/// height `weir` 1.6 m down the bed, under `model`, with `numerics` (for that model); 2.5 s,
-/// a station 1.2 m down the bed averaging over the last half second.
-fn flume(slope: Real, weir: Option<Real>, model: FlumeModel, numerics: &FlumeNumerics) -> String {
+/// height `weir` 1.6 m down the bed, under `model`, with `numerics` (for that model), run to
+/// the end of `window` (s), with a station 1.2 m down the bed (and one before the weir)
+/// averaging over `window`.
+fn flume(
+    slope: Real,
+    weir: Option<Real>,
+    model: FlumeModel,
+    numerics: &FlumeNumerics,
+    window: [Real; 2],
+) -> String {
     let theta = slope.to_radians();
     let (length, drop) = (2.0 * theta.cos(), 2.0 * theta.sin());
     let rheology = match model {
@@ -1276,15 +1333,15 @@ fn flume(slope: Real, weir: Option<Real>, model: FlumeModel, numerics: &FlumeNum
         format!(
             "[[structure]]\nname = \"weir\"\ns = {face}\nheight = {h}\nprobe_distance = 0.3\n[[station]]\nname = \"{BEFORE_WEIR}\"\ns = {}\nwindow = [{}, {}]\nhalf_width = {BEFORE_WEIR_HALF_WIDTH}\n",
             face - 0.01,
-            FLUME_WINDOW[0],
-            FLUME_WINDOW[1]
+            window[0],
+            window[1]
         )
     });
     let station = 0.6 * length;
     let numerics = numerics.for_model(model, slope);
     let (dx, c) = (numerics.dx, numerics.sound_speed);
     let viscous_step = viscous_step_key(numerics.viscous_step);
-    let [w0, w1] = FLUME_WINDOW;
+    let [w0, w1] = window;
     format!(
         r#"title = "Lachamp et al. (2002) flume, {slope} degrees"
 [terrain]
@@ -1309,7 +1366,7 @@ s = {station}
 window = [{w0}, {w1}]
 half_width = {STATION_HALF_WIDTH}
 {weir}[end]
-time = 2.5
+time = {w1:?}
 [output]
 interval = 0.01
 snapshot_every = 0
