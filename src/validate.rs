@@ -968,11 +968,12 @@ impl Validator {
             FlumeModel::MohrCoulombCoulombBed,
             FlumeModel::MohrCoulombSideWalls,
             FlumeModel::MuISideWalls,
+            FlumeModel::MohrCoulombTension,
         ];
         let runs: Vec<(String, String)> = models
             .iter()
             .map(|&model| {
-                let toml = flume(30.0, Some(0.01), model, &self.flume, FLUME_WINDOW);
+                let toml = flume(30.0, Some(0.01), model, &self.flume, model.window());
                 (format!("flume_option_{}", model.key()), toml)
             })
             .collect();
@@ -1021,8 +1022,11 @@ impl Validator {
                 });
                 continue;
             };
-            if model == FlumeModel::MohrCoulombCoulombBed {
-                self.weir_profile_and_pressure(&ran, &options, a.rest_speed_m_s)?;
+            if matches!(
+                model,
+                FlumeModel::MohrCoulombCoulombBed | FlumeModel::MohrCoulombTension
+            ) {
+                self.weir_profile_and_pressure(&ran, model, &options, a.rest_speed_m_s)?;
             }
             let k = a.k_peak;
             let peak = ran.summary.structures[0].peak_pressure_pa;
@@ -1049,12 +1053,13 @@ impl Validator {
                 quantity: format!("1 cm weir, {}", model.describe()),
                 reference: "the paper: depth 1–2 cm, ρv² ≈ 150 Pa, peak ≈ 250 Pa, k 1–2".into(),
                 result: format!(
-                    "depth {:.1} mm, v {:.2} m/s, ρv² {:.0} Pa, peak {:.0} Pa, k {:.2}, dead zone {:.1} cm",
+                    "depth {:.1} mm, v {:.2} m/s, ρv² {:.0} Pa, peak {:.0} Pa, k {:.2} (k_mean = (F/h)/(ρv²) {:.2}), dead zone {:.1} cm",
                     1000.0 * a.approach_depth_m,
                     a.approach_velocity_m_s,
                     a.rho_v2_pa,
                     peak,
                     k,
+                    a.k_mean_pressure,
                     100.0 * a.dead_zone_max_length_m
                 ),
                 difference: format!("ρv² {:+.0} % of 150 Pa", 100.0 * (a.rho_v2_pa / 150.0 - 1.0)),
@@ -1072,17 +1077,26 @@ impl Validator {
     fn weir_profile_and_pressure(
         &mut self,
         ran: &Ran,
+        model: FlumeModel,
         options: &str,
         rest_speed: Real,
     ) -> Result<(), ValidateError> {
         let dx = self.flume.dx;
         let layers = window_layers(ran, BEFORE_WEIR)?;
         let three = ThreeLayers::of(&layers, dx, rest_speed);
-        let [w0, w1] = FLUME_WINDOW;
+        let [w0, w1] = model.window();
+        // The headline model's rows and plots keep their names; another model's say which.
+        let (which, stem) = match model {
+            FlumeModel::MohrCoulombCoulombBed => (String::new(), String::new()),
+            _ => (
+                format!(", {}", model.describe()),
+                format!("_{}", model.key()),
+            ),
+        };
         self.checks.push(Check {
             case: "flume_options".into(),
             quantity: format!(
-                "1 cm weir: velocity profile 1 cm upstream of the face, mean over {w0}–{w1} s (Fig. 6)"
+                "1 cm weir{which}: velocity profile 1 cm upstream of the face, mean over {w0}–{w1} s (Fig. 6)"
             ),
             reference: "the paper: a near-rest layer (≈ 0.05 m/s), a sheared layer, a plug ≈ 6 mm"
                 .into(),
@@ -1118,8 +1132,8 @@ impl Validator {
                 .collect(),
         ));
         self.figure(
-            "weir_velocity_profile",
-            "Velocity profile before the 1 cm weir (Fig. 6)",
+            &format!("weir_velocity_profile{stem}"),
+            &format!("Velocity profile before the 1 cm weir (Fig. 6){which}"),
             &chart,
         )?;
 
@@ -1154,7 +1168,7 @@ impl Validator {
         let se = (se_i * se_i + se_p * se_p).sqrt();
         self.checks.push(Check {
             case: "flume_options".into(),
-            quantity: "1 cm weir: maximum face pressure against time (Fig. 7)".into(),
+            quantity: format!("1 cm weir{which}: maximum face pressure against time (Fig. 7)"),
             reference: "the paper: a peak (≈ 250 Pa), then a lower plateau".into(),
             result: format!(
                 "stream arrives {arrival:.2} s; peak {peak:.0} Pa at {t_peak:.2} s; mean over the first {IMPACT_WINDOW} s {impact:.0} ± {se_i:.0} Pa, over the plateau {w0}–{w1} s {mean:.0} ± {se_p:.0} Pa (± standard errors)"
@@ -1177,8 +1191,8 @@ impl Validator {
             .series
             .push(Series::dashed("plateau mean", vec![(w0, mean), (w1, mean)]));
         self.figure(
-            "weir_pressure_vs_time",
-            "Maximum face pressure against time (Fig. 7)",
+            &format!("weir_pressure_vs_time{stem}"),
+            &format!("Maximum face pressure against time (Fig. 7){which}"),
             &chart,
         )
     }
@@ -1240,6 +1254,10 @@ enum FlumeModel {
     MohrCoulombCoulombBed,
     MohrCoulombSideWalls,
     MuISideWalls,
+    /// The Coulomb bed with the equation of state's tension: Eq. 15 as the paper writes it,
+    /// P = P₀ + c²(ρ − ρ₀) with P₀ = 0 and no clamp, so that a sheared, dilating particle
+    /// arrangement is pulled back together; the yield stress still counts tension as zero.
+    MohrCoulombTension,
 }
 
 impl FlumeModel {
@@ -1249,6 +1267,17 @@ impl FlumeModel {
             Self::MohrCoulombCoulombBed => "mc_coulomb_bed",
             Self::MohrCoulombSideWalls => "mc_coulomb_bed_side_walls",
             Self::MuISideWalls => "mu_i_side_walls",
+            Self::MohrCoulombTension => "mc_coulomb_bed_tension",
+        }
+    }
+
+    /// The window (s) over which the run's 1 cm weir is assessed; the run ends with it. With
+    /// tension the stream is dense and slow (its front moves at about 0.4 m/s) and reaches the
+    /// weir, 1.6 m down the bed, after about 4 s.
+    fn window(self) -> [Real; 2] {
+        match self {
+            Self::MohrCoulombTension => TENSION_WINDOW,
+            _ => FLUME_WINDOW,
         }
     }
     fn describe(self) -> String {
@@ -1259,6 +1288,9 @@ impl FlumeModel {
                 "paper's Mohr–Coulomb, Coulomb bed δ = 27°, side walls W = 5 cm"
             }
             Self::MuISideWalls => "μ(I), Coulomb bed δ = 27°, side walls W = 5 cm",
+            Self::MohrCoulombTension => {
+                "paper's Mohr–Coulomb, Coulomb bed δ = 27°, with the EOS's tension (Eq. 15 unclamped; the yield counts tension as zero)"
+            }
         }
         .to_string()
     }
@@ -1301,6 +1333,9 @@ const FLUME_WINDOW: [Real; 2] = [2.0, 2.5];
 /// 2–2.5 s it passed 80–93 % of it and 29° read 0.4 % shallower than 30°; over 3.5–4 s (29°
 /// and 30°, measured at 8e0a7c4) 93–95 %, 3.02 against 2.85 mm.
 const SLOPES_WINDOW: [Real; 2] = [3.5, 4.0];
+/// The window of the flume with the EOS's tension (`FlumeModel::window`), at the end of a 5 s
+/// run (s).
+const TENSION_WINDOW: [Real; 2] = [4.5, 5.0];
 
 /// The founding paper's flume (2 m, fed at 0.35 kg/s over 5 cm) at `slope`, with a weir of
 /// height `weir` 1.6 m down the bed, under `model`, with `numerics` (for that model), run to
@@ -1342,6 +1377,11 @@ fn flume(
     let (dx, c) = (numerics.dx, numerics.sound_speed);
     let viscous_step = viscous_step_key(numerics.viscous_step);
     let [w0, w1] = window;
+    let tension = if model == FlumeModel::MohrCoulombTension {
+        "tension = true\n"
+    } else {
+        ""
+    };
     format!(
         r#"title = "Lachamp et al. (2002) flume, {slope} degrees"
 [terrain]
@@ -1356,7 +1396,7 @@ friction = {bed}
 dx = {dx}
 sound_speed = {c}
 viscous_step = "{viscous_step}"
-[inflow]
+{tension}[inflow]
 total_mass_rate = {FLUME_MASS_RATE}
 width = {FLUME_WIDTH}
 thickness = {FLUME_INFLOW_THICKNESS}
