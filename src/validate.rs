@@ -641,10 +641,16 @@ impl Validator {
                         .map(|(z, u)| (u / u_s, z / h))
                         .collect(),
                 ));
-                // The no-slip bed holds the first particle layer, at Δx/2, at rest: the film
-                // flows as if its bed were Δx/2 higher, q ∝ (h − Δx/2)³, so the depth at the
-                // measured flow rate is short by Δx/(2h). That bound is the band.
-                let band = dx / (2.0 * h);
+                // The no-slip bed holds the first particle layer (its centre at Δx/2, its
+                // mass over 0 … Δx) at rest: the film flows as if its bed were Δx/2 higher,
+                // q ∝ (h − Δx/2)³, so the depth at the measured flow rate is short by
+                // Δx/(2h), and by a little more at second order (the pinned layer's upper
+                // half, at rest, carries the (Δx/2)² u'/2 a film would: −(3/8)(Δx/h)² in q).
+                // The band is where the no-slip plane can lie, within the held layer:
+                // h(q) between h − Δx and h; a film deeper than h (dilated, or yielding
+                // where it should not) leaves it.
+                let band = dx / h;
+                let pinned = -dx / (2.0 * h);
                 self.checks.push(Check {
                     case: "paper_film".into(),
                     quantity: format!(
@@ -655,9 +661,17 @@ impl Validator {
                         1000.0 * h
                     ),
                     result: format!("q = {q:.4} kg/(s·m), h(q) = {:.3} mm", 1000.0 * h_q),
-                    difference: format!("{:+.2} %", 100.0 * rel),
-                    band: format!("±{:.2} % (Δx/2h, the pinned first layer)", 100.0 * band),
-                    pass: Some(rel.abs() <= band),
+                    difference: format!(
+                        "{:+.2} % ({:+.2} % from the pinned layer's {:+.2} %)",
+                        100.0 * rel,
+                        100.0 * (rel - pinned),
+                        100.0 * pinned
+                    ),
+                    band: format!(
+                        "−{:.2} … 0 % (−Δx/h … 0: the no-slip plane within the held first layer)",
+                        100.0 * band
+                    ),
+                    pass: Some((-band..=0.0).contains(&rel)),
                     options: format!(
                         "paper's Mohr–Coulomb (φ = 27°), {label}, no-slip bed, gradient correction, no artificial viscosity, periodic strip 20 Δx, {time} s from rest"
                     ),
@@ -898,11 +912,9 @@ impl Validator {
                 pass: None,
                 options,
             });
-            let label = match model {
-                FlumeModel::MohrCoulombCoulombBed => "talus, Coulomb bed",
-                _ => "talus, Coulomb bed, with the EOS's tension",
-            };
-            chart.series.push(Series::line(label, depth));
+            chart
+                .series
+                .push(Series::line(format!("talus, {}", model.short()), depth));
         }
         chart.series.push(Series::dashed(
             "the paper's range, 1–2 cm",
@@ -924,54 +936,78 @@ impl Validator {
     /// The flume at 30° with weirs of several heights: dead-zone length against h_obs (Fig. 5).
     fn flume_weirs(&mut self) -> Result<(), ValidateError> {
         let heights = [0.005, 0.01, 0.015, 0.02, 0.03];
-        let runs: Vec<(String, String)> = heights
+        // The slow runs with tension first, so that the two jobs end together; the headline
+        // model's runs keep their names.
+        let models = [
+            FlumeModel::MohrCoulombTension,
+            FlumeModel::MohrCoulombCoulombBed,
+        ];
+        let runs: Vec<(String, String)> = models
             .iter()
-            .map(|&h_obs| {
-                let toml = flume(
-                    30.0,
-                    Some(h_obs),
-                    FlumeModel::MohrCoulombCoulombBed,
-                    &self.flume,
-                    FLUME_WINDOW,
-                );
-                (format!("flume_weir_{}mm", 1000.0 * h_obs), toml)
+            .flat_map(|&model| {
+                let numerics = self.flume;
+                heights.iter().map(move |&h_obs| {
+                    let toml = flume(30.0, Some(h_obs), model, &numerics, model.window());
+                    let suffix = match model {
+                        FlumeModel::MohrCoulombCoulombBed => String::new(),
+                        _ => format!("_{}", model.key()),
+                    };
+                    (format!("flume_weir_{}mm{suffix}", 1000.0 * h_obs), toml)
+                })
             })
             .collect();
-        let mut lengths = Vec::new();
-        for (h_obs, ran) in heights.into_iter().zip(self.run_all(&runs)) {
-            let l = ran?
-                .summary
-                .structures
-                .first()
-                .and_then(|s| s.assessment.as_ref())
-                .map_or(Real::NAN, |a| a.dead_zone_max_length_m);
-            lengths.push((h_obs, l));
-        }
-        let grows = lengths.windows(2).all(|w| w[1].1 >= w[0].1);
-        self.checks.push(Check {
-            case: "flume_weirs".into(),
-            quantity: "largest dead-zone length L against weir height (Fig. 5)".into(),
-            reference: "the paper: L grows with h_obs".into(),
-            result: lengths
-                .iter()
-                .map(|(h, l)| format!("{:.0} mm: {:.1} cm", 1000.0 * h, 100.0 * l))
-                .collect::<Vec<_>>()
-                .join(", "),
-            difference: String::new(),
-            band: "L grows with h_obs".into(),
-            pass: Some(grows),
-            options: format!(
-                "{}; {}",
-                FlumeModel::MohrCoulombCoulombBed.describe(),
-                self.flume.describe()
-            ),
-        });
+        let mut results = self.run_all(&runs).into_iter();
         let mut chart = Chart::new(
             "Flume: dead-zone length against weir height",
             "weir height h_obs (m)",
             "dead-zone length L (m)",
         );
-        chart.series.push(Series::line("talus", lengths));
+        let (mut rows, mut series) = (Vec::new(), Vec::new());
+        for model in models {
+            let mut lengths = Vec::new();
+            for &h_obs in &heights {
+                let ran = results.next().ok_or_else(|| ValidateError::Case {
+                    case: "flume_weirs".into(),
+                    message: "a run's result is missing".into(),
+                })??;
+                let l = ran
+                    .summary
+                    .structures
+                    .first()
+                    .and_then(|s| s.assessment.as_ref())
+                    .map_or(Real::NAN, |a| a.dead_zone_max_length_m);
+                lengths.push((h_obs, l));
+            }
+            let grows = lengths.windows(2).all(|w| w[1].1 >= w[0].1);
+            let which = match model {
+                FlumeModel::MohrCoulombCoulombBed => String::new(),
+                _ => format!(", {}", model.describe()),
+            };
+            rows.push(Check {
+                case: "flume_weirs".into(),
+                quantity: format!("largest dead-zone length L against weir height (Fig. 5){which}"),
+                reference: "the paper: L grows with h_obs".into(),
+                result: lengths
+                    .iter()
+                    .map(|(h, l)| format!("{:.0} mm: {:.1} cm", 1000.0 * h, 100.0 * l))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                difference: String::new(),
+                band: "L grows with h_obs".into(),
+                pass: Some(grows),
+                options: format!(
+                    "{}; {}",
+                    model.describe(),
+                    self.flume.for_model(model, 30.0).describe()
+                ),
+            });
+            series.push(Series::line(format!("talus, {}", model.short()), lengths));
+        }
+        // The headline model's row and line first, as before.
+        rows.reverse();
+        self.checks.extend(rows);
+        series.reverse();
+        chart.series.extend(series);
         self.figure(
             "dead_zone_vs_weir",
             "Dead-zone length against weir height",
@@ -1199,6 +1235,7 @@ impl Validator {
             pass: Some(impact - mean > 3.0 * se),
             options: options.to_string(),
         });
+        self.weir_momentum_balance(ran, model, options, &which)?;
         let mut chart = Chart::new(
             "1 cm weir: maximum face pressure",
             "time t (s)",
@@ -1213,6 +1250,70 @@ impl Validator {
             &format!("Maximum face pressure against time (Fig. 7){which}"),
             &chart,
         )
+    }
+
+    /// What the weir carries over its plateau against the momentum balance of the stream the
+    /// probe sees upstream, turned fully: F = ρhv² + ½ρgh² cos θ (the stream on a wall's
+    /// balance, on a slope). A weir lower than the stream is overtopped (less), and the dead
+    /// zone it holds on a bed steeper than δ leans on it (more), so the row reports and does
+    /// not judge; with the approach's Froude number, on which the impact's overshoot depends.
+    fn weir_momentum_balance(
+        &mut self,
+        ran: &Ran,
+        model: FlumeModel,
+        options: &str,
+        which: &str,
+    ) -> Result<(), ValidateError> {
+        let [w0, w1] = model.window();
+        let (loads, probes) = (
+            ran.table("flume_options", "structures.csv")?,
+            ran.table("flume_options", "probes.csv")?,
+        );
+        let in_window = |t: &[Real]| -> Vec<usize> {
+            (0..t.len()).filter(|&k| t[k] >= w0 && t[k] <= w1).collect()
+        };
+        let (t_f, f) = (loads.numbers("t_s"), loads.numbers("w1_normal_N_per_m"));
+        let k_f = in_window(&t_f);
+        let f = k_f.iter().map(|&k| f[k]).sum::<Real>() / k_f.len() as Real;
+        let t_p = probes.numbers("t_s");
+        let (h, rho, v) = (
+            probes.numbers("w1_depth_m"),
+            probes.numbers("w1_density_kg_m3"),
+            probes.numbers("w1_velocity_m_s"),
+        );
+        let (g, cos_theta) = (9.81, (30.0 as Real).to_radians().cos());
+        // The balance sample by sample, then its mean: the mean force of a stream whose
+        // depth and speed vary (and which may leave the probe empty at times).
+        let k_p = in_window(&t_p);
+        let expected = k_p
+            .iter()
+            .map(|&k| rho[k] * h[k] * v[k] * v[k] + 0.5 * rho[k] * g * h[k] * h[k] * cos_theta)
+            .sum::<Real>()
+            / k_p.len() as Real;
+        // The stream the probe saw, over the samples in which it held some.
+        let flowing: Vec<usize> = k_p.iter().copied().filter(|&k| h[k] > 0.0).collect();
+        let flowing_mean =
+            |x: &[Real]| flowing.iter().map(|&k| x[k]).sum::<Real>() / flowing.len() as Real;
+        let (h, rho, v) = (flowing_mean(&h), flowing_mean(&rho), flowing_mean(&v));
+        let froude = v / (g * h * cos_theta).sqrt();
+        self.checks.push(Check {
+            case: "flume_options".into(),
+            quantity: format!(
+                "1 cm weir{which}: normal force on the weir over the plateau {w0}–{w1} s (N/m)"
+            ),
+            reference: format!(
+                "a stream turned fully, ρhv² + ½ρgh² cos θ from the probe's h, ρ, v, sample by sample: {expected:.2} (the probe held a stream in {} of {} samples: h {:.1} mm, ρ {rho:.0} kg/m³, v {v:.2} m/s, Fr = v/√(g h cos θ) = {froude:.2})",
+                flowing.len(),
+                k_p.len(),
+                1000.0 * h
+            ),
+            result: format!("{f:.2}"),
+            difference: format!("{:+.0} %", 100.0 * (f / expected - 1.0)),
+            band: "reported: the weir is overtopped (less) and holds a dead zone on a bed steeper than δ (more)".into(),
+            pass: None,
+            options: options.to_string(),
+        });
+        Ok(())
     }
 
     fn write_report(&self, command: &str) -> Result<PathBuf, ValidateError> {
@@ -1298,6 +1399,17 @@ impl FlumeModel {
             _ => FLUME_WINDOW,
         }
     }
+    /// A chart legend's label.
+    fn short(self) -> &'static str {
+        match self {
+            Self::MohrCoulombFrictionless => "frictionless bed",
+            Self::MohrCoulombCoulombBed => "Coulomb bed",
+            Self::MohrCoulombSideWalls => "Coulomb bed, side walls",
+            Self::MuISideWalls => "μ(I), side walls",
+            Self::MohrCoulombTension => "Coulomb bed, with the EOS's tension",
+        }
+    }
+
     fn describe(self) -> String {
         match self {
             Self::MohrCoulombFrictionless => "paper's Mohr–Coulomb (Table 1), frictionless bed",

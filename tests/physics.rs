@@ -599,9 +599,10 @@ time = 0.06
         solver.steps(),
         100.0 * rel
     );
-    // The band of the paper_film case: the pinned first layer, Δx/(2h).
+    // The band of the paper_film case: the no-slip plane lies within the held first layer,
+    // so h(q) is between h − Δx and h (the layer's centre, Δx/2, gives −Δx/(2h)).
     assert!(
-        rel.abs() < dx / (2.0 * h),
+        (-dx / h..=0.0).contains(&rel),
         "depth at q {:+.2} %",
         100.0 * rel
     );

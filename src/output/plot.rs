@@ -260,10 +260,19 @@ impl Chart {
             }
         }
         s.push_str("</g>");
-        // Legend, top right inside the plot.
+        // Legend, top right inside the plot, as wide as its longest label (about 0.56 em a
+        // character at 13 px) and with rows packed closer when there are many.
+        let longest = legend
+            .iter()
+            .map(|(name, _, _)| name.chars().count())
+            .max()
+            .unwrap_or(0) as Real;
+        let row = Real::min(22.0, (ph - 20.0) / legend.len().max(1) as Real);
+        let font = Real::min(13.0, row * 0.6).max(8.0);
+        let box_width = Real::min(pw - 10.0, 45.0 + 0.56 * font * longest);
         for (k, (name, colour, style)) in legend.iter().enumerate() {
-            let y = top + 20.0 + 22.0 * k as Real;
-            let x = left + pw - 250.0;
+            let y = top + 20.0 + row * k as Real;
+            let x = left + pw - box_width - 5.0;
             let dash = if *style == Style::Dashed {
                 r#" stroke-dasharray="8 5""#
             } else {
@@ -271,12 +280,12 @@ impl Chart {
             };
             let _ = write!(
                 s,
-                r#"<rect x="{:.1}" y="{:.1}" width="245" height="22" fill="white" fill-opacity="0.8"/><line x1="{x:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="2"{dash}/><text x="{:.1}" y="{:.1}" font-size="13">{}</text>"#,
+                r#"<rect x="{:.1}" y="{:.1}" width="{box_width:.1}" height="{row:.1}" fill="white" fill-opacity="0.8"/><line x1="{x:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="2"{dash}/><text x="{:.1}" y="{:.1}" font-size="{font:.1}">{}</text>"#,
                 x - 5.0,
-                y - 12.0,
+                y - row / 2.0 - 1.0,
                 x + 30.0,
                 x + 38.0,
-                y + 5.0,
+                y + font * 0.38,
                 esc(name)
             );
         }
