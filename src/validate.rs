@@ -817,11 +817,7 @@ impl Validator {
             .flat_map(|&(model, window)| {
                 slopes.iter().map(move |&slope| {
                     let toml = flume(slope, None, model, &numerics, window);
-                    let suffix = match model {
-                        FlumeModel::MohrCoulombCoulombBed => String::new(),
-                        _ => format!("_{}", model.key()),
-                    };
-                    (format!("flume_slope_{slope}{suffix}"), toml)
+                    (format!("flume_slope_{slope}{}", model.suffix()), toml)
                 })
             })
             .collect();
@@ -948,11 +944,8 @@ impl Validator {
                 let numerics = self.flume;
                 heights.iter().map(move |&h_obs| {
                     let toml = flume(30.0, Some(h_obs), model, &numerics, model.window());
-                    let suffix = match model {
-                        FlumeModel::MohrCoulombCoulombBed => String::new(),
-                        _ => format!("_{}", model.key()),
-                    };
-                    (format!("flume_weir_{}mm{suffix}", 1000.0 * h_obs), toml)
+                    let name = format!("flume_weir_{}mm{}", 1000.0 * h_obs, model.suffix());
+                    (name, toml)
                 })
             })
             .collect();
@@ -979,10 +972,7 @@ impl Validator {
                 lengths.push((h_obs, l));
             }
             let grows = lengths.windows(2).all(|w| w[1].1 >= w[0].1);
-            let which = match model {
-                FlumeModel::MohrCoulombCoulombBed => String::new(),
-                _ => format!(", {}", model.describe()),
-            };
+            let which = model.which();
             rows.push(Check {
                 case: "flume_weirs".into(),
                 quantity: format!("largest dead-zone length L against weir height (Fig. 5){which}"),
@@ -1139,14 +1129,7 @@ impl Validator {
         let layers = window_layers(ran, BEFORE_WEIR)?;
         let three = ThreeLayers::of(&layers, dx, rest_speed);
         let [w0, w1] = model.window();
-        // The headline model's rows and plots keep their names; another model's say which.
-        let (which, stem) = match model {
-            FlumeModel::MohrCoulombCoulombBed => (String::new(), String::new()),
-            _ => (
-                format!(", {}", model.describe()),
-                format!("_{}", model.key()),
-            ),
-        };
+        let (which, stem) = (model.which(), model.suffix());
         self.checks.push(Check {
             case: "flume_options".into(),
             quantity: format!(
@@ -1399,6 +1382,23 @@ impl FlumeModel {
             _ => FLUME_WINDOW,
         }
     }
+    /// The suffix of a run's or a plot's name: none for the headline model (the Coulomb bed),
+    /// whose names stay as they were before the other models joined.
+    fn suffix(self) -> String {
+        match self {
+            Self::MohrCoulombCoulombBed => String::new(),
+            _ => format!("_{}", self.key()),
+        }
+    }
+
+    /// The clause a row's quantity carries to say which model it is: none for the headline.
+    fn which(self) -> String {
+        match self {
+            Self::MohrCoulombCoulombBed => String::new(),
+            _ => format!(", {}", self.describe()),
+        }
+    }
+
     /// A chart legend's label.
     fn short(self) -> &'static str {
         match self {
