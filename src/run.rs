@@ -443,7 +443,7 @@ impl Observers {
             )?);
             let mut cols = vec![("t_s".to_string(), "simulated time (s)".to_string())];
             let mut notes = vec![format!(
-                "dead zone: the run of bins one particle spacing long along s, from the face upstream without a gap, each holding a near-rest material particle (speed below {rest_speed} m/s, at least 3 neighbours) within 1.5 spacings of the bed"
+                "dead zone: bins one particle spacing long along s, from the face upstream; a bin is dead when it holds a near-rest material particle (speed below {rest_speed} m/s, at least 3 neighbours) within 1.5 spacings of the bed, covered when it holds no material particle within 1.5 spacings of the bed but near-rest material above, open otherwise; the zone runs from the face to the first open bin and ends on its last dead bin"
             )];
             for (k, st) in structures.iter().enumerate() {
                 let w = k + 1;

@@ -943,7 +943,13 @@ impl Validator {
             .flat_map(|&model| {
                 let numerics = self.flume;
                 heights.iter().map(move |&h_obs| {
-                    let toml = flume(30.0, Some(h_obs), model, &numerics, model.window());
+                    let toml = flume(
+                        FLUME_WEIR_SLOPE,
+                        Some(h_obs),
+                        model,
+                        &numerics,
+                        model.window(),
+                    );
                     let name = format!("flume_weir_{}mm{}", 1000.0 * h_obs, model.suffix());
                     (name, toml)
                 })
@@ -957,41 +963,64 @@ impl Validator {
         );
         let (mut rows, mut series) = (Vec::new(), Vec::new());
         for model in models {
+            let [w0, w1] = model.window();
+            // Per weir: the mean length over the model's window, its standard deviation, and
+            // the largest length of the run.
             let mut lengths = Vec::new();
             for &h_obs in &heights {
                 let ran = results.next().ok_or_else(|| ValidateError::Case {
                     case: "flume_weirs".into(),
                     message: "a run's result is missing".into(),
                 })??;
-                let l = ran
+                let largest = ran
                     .summary
                     .structures
                     .first()
                     .and_then(|s| s.assessment.as_ref())
                     .map_or(Real::NAN, |a| a.dead_zone_max_length_m);
-                lengths.push((h_obs, l));
+                let zones = ran.table("flume_weirs", "dead_zones.csv")?;
+                let (t, l) = (zones.numbers("t_s"), zones.numbers("w1_length_m"));
+                let window: Vec<Real> = (0..t.len().min(l.len()))
+                    .filter(|&k| t[k] >= w0 && t[k] <= w1)
+                    .map(|k| l[k])
+                    .collect();
+                let (mean, sd) = mean_sd(&window);
+                lengths.push((h_obs, mean, sd, largest));
             }
             let grows = lengths.windows(2).all(|w| w[1].1 >= w[0].1);
             let which = model.which();
             rows.push(Check {
                 case: "flume_weirs".into(),
-                quantity: format!("largest dead-zone length L against weir height (Fig. 5){which}"),
+                quantity: format!(
+                    "dead-zone length L against weir height over {w0}–{w1} s (Fig. 5){which}"
+                ),
                 reference: "the paper: L grows with h_obs".into(),
                 result: lengths
                     .iter()
-                    .map(|(h, l)| format!("{:.0} mm: {:.1} cm", 1000.0 * h, 100.0 * l))
+                    .map(|(h, l, sd, max)| {
+                        format!(
+                            "{:.0} mm: {:.1} ± {:.1} cm (largest {:.1})",
+                            1000.0 * h,
+                            100.0 * l,
+                            100.0 * sd,
+                            100.0 * max
+                        )
+                    })
                     .collect::<Vec<_>>()
                     .join(", "),
                 difference: String::new(),
-                band: "L grows with h_obs".into(),
+                band: "the window's mean L grows with h_obs (± its standard deviation over the window's samples; largest: of the run)".into(),
                 pass: Some(grows),
                 options: format!(
                     "{}; {}",
                     model.describe(),
-                    self.flume.for_model(model, 30.0).describe()
+                    self.flume.for_model(model, FLUME_WEIR_SLOPE).describe()
                 ),
             });
-            series.push(Series::line(format!("talus, {}", model.short()), lengths));
+            series.push(Series::line(
+                format!("talus, {}, mean over {w0}–{w1} s", model.short()),
+                lengths.iter().map(|&(h, l, _, _)| (h, l)).collect(),
+            ));
         }
         // The headline model's row and line first, as before.
         rows.reverse();
@@ -1017,7 +1046,13 @@ impl Validator {
         let runs: Vec<(String, String)> = models
             .iter()
             .map(|&model| {
-                let toml = flume(30.0, Some(0.01), model, &self.flume, model.window());
+                let toml = flume(
+                    FLUME_WEIR_SLOPE,
+                    Some(0.01),
+                    model,
+                    &self.flume,
+                    model.window(),
+                );
                 (format!("flume_option_{}", model.key()), toml)
             })
             .collect();
@@ -1025,7 +1060,7 @@ impl Validator {
             let options = format!(
                 "{}; {}",
                 model.describe(),
-                self.flume.for_model(model, 30.0).describe()
+                self.flume.for_model(model, FLUME_WEIR_SLOPE).describe()
             );
             // A run that stops is a failed row of its own; the other options still report.
             let ran = match ran {
@@ -1082,7 +1117,7 @@ impl Validator {
                     reference: "the paper: depth 1–2 cm, ρv² ≈ 150 Pa, peak ≈ 250 Pa, k 1–2"
                         .into(),
                     result: format!(
-                        "no stream reached the probe while the weir was loaded (k not defined); peak {peak:.0} Pa, dead zone {:.1} cm",
+                        "no stream reached the probe while the weir was loaded (k not defined); peak {peak:.0} Pa, largest dead zone {:.1} cm",
                         100.0 * a.dead_zone_max_length_m
                     ),
                     difference: String::new(),
@@ -1097,7 +1132,7 @@ impl Validator {
                 quantity: format!("1 cm weir, {}", model.describe()),
                 reference: "the paper: depth 1–2 cm, ρv² ≈ 150 Pa, peak ≈ 250 Pa, k 1–2".into(),
                 result: format!(
-                    "depth {:.1} mm, v {:.2} m/s, ρv² {:.0} Pa, peak {:.0} Pa, k {:.2} (k_mean = (F/h)/(ρv²) {:.2}), dead zone {:.1} cm",
+                    "depth {:.1} mm, v {:.2} m/s, ρv² {:.0} Pa, peak {:.0} Pa, k {:.2} (k_mean = (F/h)/(ρv²) {:.2}), largest dead zone {:.1} cm",
                     1000.0 * a.approach_depth_m,
                     a.approach_velocity_m_s,
                     a.rho_v2_pa,
@@ -1195,10 +1230,8 @@ impl Validator {
                 .filter(|p| p.0 >= t0 && p.0 <= t1)
                 .map(|p| p.1)
                 .collect();
-            let n = v.len().max(1) as Real;
-            let mean = v.iter().sum::<Real>() / n;
-            let sd = (v.iter().map(|p| (p - mean).powi(2)).sum::<Real>() / n).sqrt();
-            (mean, sd / n.sqrt())
+            let (mean, sd) = mean_sd(&v);
+            (mean, sd / (v.len() as Real).sqrt())
         };
         let (impact, se_i) = stats(arrival, arrival + IMPACT_WINDOW);
         let (mean, se_p) = stats(w0, w1);
@@ -1264,7 +1297,7 @@ impl Validator {
             probes.numbers("w1_density_kg_m3"),
             probes.numbers("w1_velocity_m_s"),
         );
-        let (g, cos_theta) = (9.81, (30.0 as Real).to_radians().cos());
+        let (g, cos_theta) = (9.81, FLUME_WEIR_SLOPE.to_radians().cos());
         // The balance sample by sample, then its mean: the mean force of a stream whose
         // depth and speed vary (and which may leave the probe empty at times).
         let k_p = in_window(&t_p);
@@ -1435,6 +1468,8 @@ const FLUME_DENSITY: Real = 1500.0;
 const FLUME_INFLOW_THICKNESS: Real = 0.015;
 /// Ground length from the top of the flume to a weir (m): 0.8 of its 2 m.
 const FLUME_WEIR_GROUND: Real = 1.6;
+/// The flume's slope in the runs with a weir (°): the paper's Figs. 5–7.
+const FLUME_WEIR_SLOPE: Real = 30.0;
 /// Half width of the flume's station strip (m): 10 cm along x, over which the stream's speed
 /// changes by 2–3 % (Δu/u = g (sin θ − tan δ cos θ) Δs/u² at 1.6–2 m/s, 29–33°), linearly,
 /// so the centred mean is the centre's to first order, with 0.1 m/(2Δx) times the samples of
@@ -1545,6 +1580,14 @@ snapshot_every = 0
 }
 
 /// The window profile of station `name` in the run's `velocity_profiles.csv`, lowest first.
+/// The mean of `v` and its (population) standard deviation; NaN for no samples.
+fn mean_sd(v: &[Real]) -> (Real, Real) {
+    let n = v.len() as Real;
+    let mean = v.iter().sum::<Real>() / n;
+    let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<Real>() / n).sqrt();
+    (mean, sd)
+}
+
 fn window_layers(ran: &Ran, name: &str) -> Result<Vec<Layer>, ValidateError> {
     let t = ran.table("flume", "velocity_profiles.csv")?;
     let station = t.column("station");
