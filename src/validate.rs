@@ -978,11 +978,12 @@ impl Validator {
                     .first()
                     .and_then(|s| s.assessment.as_ref())
                     .map_or(Real::NAN, |a| a.dead_zone_max_length_m);
-                let zones = ran.table("flume_weirs", "dead_zones.csv")?;
-                let (t, l) = (zones.numbers("t_s"), zones.numbers("w1_length_m"));
-                let window: Vec<Real> = (0..t.len().min(l.len()))
-                    .filter(|&k| t[k] >= w0 && t[k] <= w1)
-                    .map(|k| l[k])
+                let window: Vec<Real> = ran
+                    .table("flume_weirs", "dead_zones.csv")?
+                    .pairs("t_s", "w1_length_m")
+                    .into_iter()
+                    .filter(|&(t, _)| t >= w0 && t <= w1)
+                    .map(|(_, l)| l)
                     .collect();
                 let (mean, sd) = mean_sd(&window);
                 lengths.push((h_obs, mean, sd, largest));
@@ -1579,7 +1580,6 @@ snapshot_every = 0
     )
 }
 
-/// The window profile of station `name` in the run's `velocity_profiles.csv`, lowest first.
 /// The mean of `v` and its (population) standard deviation; NaN for no samples.
 fn mean_sd(v: &[Real]) -> (Real, Real) {
     let n = v.len() as Real;
@@ -1588,6 +1588,7 @@ fn mean_sd(v: &[Real]) -> (Real, Real) {
     (mean, sd)
 }
 
+/// The window profile of station `name` in the run's `velocity_profiles.csv`, lowest first.
 fn window_layers(ran: &Ran, name: &str) -> Result<Vec<Layer>, ValidateError> {
     let t = ran.table("flume", "velocity_profiles.csv")?;
     let station = t.column("station");

@@ -40,11 +40,9 @@ struct Bin {
     rest_at_bed: bool,
     /// A moving material particle lies within 1.5 Δx of the bed.
     moving_at_bed: bool,
-    /// Near-rest material lies over the bin, at any height.
-    rest_above: bool,
     /// Top of the near-rest material, normal to the bed, plus half a spacing (m).
     top: Real,
-    /// Near-rest mass over the bin (kg/m).
+    /// Near-rest mass over the bin, at any height (kg/m); positive when any lies over it.
     mass: Real,
 }
 
@@ -54,7 +52,7 @@ impl Bin {
     }
 
     fn is_covered(&self) -> bool {
-        !self.rest_at_bed && !self.moving_at_bed && self.rest_above
+        !self.rest_at_bed && !self.moving_at_bed && self.mass > 0.0
     }
 }
 
@@ -112,7 +110,6 @@ pub fn dead_zone(solver: &Solver, s_face: Real, rest_speed: Real) -> DeadZone {
             continue;
         }
         bin.rest_at_bed |= at_bed;
-        bin.rest_above = true;
         bin.top = bin.top.max(eta + 0.5 * dx);
         bin.mass += p.m[i];
     }
@@ -136,7 +133,6 @@ mod tests {
     const DEAD: Bin = Bin {
         rest_at_bed: true,
         moving_at_bed: false,
-        rest_above: true,
         top: 0.01,
         mass: 1.0,
     };
@@ -144,14 +140,12 @@ mod tests {
     const COVERED: Bin = Bin {
         rest_at_bed: false,
         moving_at_bed: false,
-        rest_above: true,
         top: 0.02,
         mass: 0.5,
     };
     const BARE: Bin = Bin {
         rest_at_bed: false,
         moving_at_bed: false,
-        rest_above: false,
         top: 0.0,
         mass: 0.0,
     };
@@ -159,7 +153,6 @@ mod tests {
     const SLIDING: Bin = Bin {
         rest_at_bed: false,
         moving_at_bed: true,
-        rest_above: true,
         top: 0.02,
         mass: 0.5,
     };
