@@ -400,7 +400,10 @@ fn depth_envelope_of_a_column_at_rest_is_its_height() {
     // Inside the box (bins one support wide, away from the walls' bins) the column is 0.1 m
     // deep: 20 layers of 5 mm, the top centre 2.5 mm below the surface. At rest it moves by
     // less than a millimetre.
-    for r in rows.iter().filter(|r| r[0] > 0.02 && r[0] < 0.18) {
+    let inside: Vec<_> = rows.iter().filter(|r| r[0] > 0.02 && r[0] < 0.18).collect();
+    // 0.16 m of bins 2h = 12 mm wide: 13 bins (an empty file must not pass).
+    assert!(inside.len() >= 12, "{} bins inside the box", inside.len());
+    for r in inside {
         assert!((r[2] - 0.1).abs() < 1e-3, "depth {} at s = {}", r[2], r[0]);
         assert!(r[1] < 0.01, "speed {} at s = {}", r[1], r[0]);
     }

@@ -155,9 +155,11 @@ fn profile_rms(case: &str) -> (f64, usize) {
 fn profiles_along_real_paths_match_the_reference() {
     for case in ["avaWog", "avaAlr"] {
         let (rms, n) = profile_rms(case);
-        // The reference rounds z to 1 mm (and avaAlr's was taken from the GeoTIFF, within
-        // 1 mm of the .asc): anything above a few mm would be a sampling error.
-        assert!(rms < 0.05, "{case}: RMS {rms} m over {n} samples");
+        // The reference rounds z to 1 mm, an RMS error of 1 mm/√12 = 0.29 mm, and avaAlr's
+        // .asc rounds the GeoTIFF's values to 1 mm as well: the two add to 0.41 mm (measured
+        // 0.38–0.39 mm). A bound of 1 mm leaves room for the rounding alone; a half-cell
+        // shift or a wrong interpolation on these 20–45° slopes errs by decimetres.
+        assert!(rms < 1e-3, "{case}: RMS {rms} m over {n} samples");
         eprintln!("{case}: RMS {rms:.5} m over {n} samples");
     }
 }
