@@ -33,56 +33,12 @@ pub const MARTIN_MOYCE: [(Real, Real); 5] = [
 
 /// The water dam break a × 2a, a = 0.1 m, Δx = a/20, inviscid water with tension: the case of
 /// `validate` and of tests/physics.rs.
-pub const DAM_BREAK: &str = r#"title = "Water dam break a x 2a, a = 0.1 m (Martin & Moyce 1952)"
-[terrain]
-points = [[0.0, 0.0], [1.0, 0.0]]
-upstream_wall = 0.4
-downstream_wall = 0.4
-[material]
-density = 1000.0
-rheology = { kind = "newtonian" }
-[numerics]
-dx = 0.005
-sound_speed = 20.0
-tension = true
-[[release]]
-s_start = 0.0
-s_end = 0.1
-thickness = 0.2
-[end]
-time = 0.25
-[output]
-interval = 0.001
-snapshot_every = 0
-"#;
+pub const DAM_BREAK: &str = include_str!("validate/scenes/dam_break.toml");
 
 /// Inviscid water fed at q = 90 kg/(s·m) in a stream 3 cm deep (V = 3 m/s, Fr = 5.5) onto a
 /// flat frictionless bed, turned upward by a tall wall 0.4 m downstream: the case of
 /// `validate` and of tests/structures.rs.
-pub const STREAM_ON_TALL_WALL: &str = r#"title = "Steady stream turned by a tall wall"
-[terrain]
-points = [[0.0, 0.0], [0.6, 0.0]]
-upstream_wall = 0.1
-[material]
-density = 1000.0
-rheology = { kind = "newtonian" }
-[numerics]
-dx = 0.005
-sound_speed = 40.0
-[inflow]
-mass_rate = 90.0
-thickness = 0.03
-[[structure]]
-name = "tall wall"
-s = 0.4
-height = 1.0
-probe_distance = 0.2
-[end]
-time = 0.5
-[output]
-interval = 0.01
-snapshot_every = 0
-"#;
+pub const STREAM_ON_TALL_WALL: &str = include_str!("validate/scenes/stream_on_tall_wall.toml");
 
 /// One compared quantity.
 #[derive(Clone, Debug, PartialEq)]
