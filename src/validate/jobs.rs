@@ -1,0 +1,131 @@
+//! Running a case's scenarios: one at a time, several at once sharing the threads, or one
+//! with its initial state set; each writes its scenario and run directory under `runs/`.
+
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use super::{ValidateError, Validator};
+use crate::math::Real;
+use crate::output::OutputError;
+use crate::output::report::Table;
+use crate::run::{RunOptions, run_scene};
+use crate::scenario::{Scenario, Scene};
+
+/// Summary and records of one run.
+pub(super) struct Ran {
+    /// The run's summary.
+    pub(super) summary: crate::output::summary::Summary,
+    /// Its run directory (`runs/name`).
+    pub(super) scene_dir: PathBuf,
+    /// The final particles (x, z, u·x̂).
+    pub(super) solver_particles: Vec<(Real, Real, Real)>,
+}
+
+impl Ran {
+    /// The run's output `file` as a table; an unreadable file is an error of `case`.
+    pub(super) fn table(&self, case: &str, file: &str) -> Result<Table, ValidateError> {
+        let path = self.scene_dir.join(file);
+        std::fs::read_to_string(&path)
+            .map(|text| Table::read_text(&text))
+            .map_err(|e| ValidateError::Case {
+                case: case.into(),
+                message: format!("{}: {e}", path.display()),
+            })
+    }
+}
+
+impl Validator {
+    /// Runs `toml` as case `name`, writing the scenario and its run directory under
+    /// `runs/name`; returns the summary and the final particles (x, z, u·x̂).
+    pub(super) fn run(&self, name: &str, toml: &str) -> Result<Ran, ValidateError> {
+        self.run_from(name, toml, self.threads, |_| {})
+    }
+
+    /// Runs every `(name, toml)` of `runs` as `run` does, `self.jobs` at a time sharing the
+    /// threads; the results in the order of `runs`. A run that fails does not stop the others.
+    pub(super) fn run_all(&self, runs: &[(String, String)]) -> Vec<Result<Ran, ValidateError>> {
+        let jobs = self.jobs.min(runs.len()).max(1);
+        if jobs == 1 {
+            return runs
+                .iter()
+                .map(|(name, toml)| self.run(name, toml))
+                .collect();
+        }
+        let total = if self.threads == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            self.threads
+        };
+        let threads = (total / jobs).max(1);
+        let next = AtomicUsize::new(0);
+        let results: Vec<Mutex<Option<Result<Ran, ValidateError>>>> =
+            runs.iter().map(|_| Mutex::new(None)).collect();
+        std::thread::scope(|scope| {
+            for _ in 0..jobs {
+                scope.spawn(|| {
+                    loop {
+                        let k = next.fetch_add(1, Ordering::Relaxed);
+                        let Some((name, toml)) = runs.get(k) else {
+                            break;
+                        };
+                        let ran = self.run_from(name, toml, threads, |_| {});
+                        if let Ok(mut slot) = results[k].lock() {
+                            *slot = Some(ran);
+                        }
+                    }
+                });
+            }
+        });
+        results
+            .into_iter()
+            .zip(runs)
+            .map(|(slot, (name, _))| {
+                slot.into_inner().ok().flatten().unwrap_or_else(|| {
+                    Err(ValidateError::Case {
+                        case: name.clone(),
+                        message: "its worker thread stopped before the run ended".into(),
+                    })
+                })
+            })
+            .collect()
+    }
+
+    /// As `run`, with `init` setting the initial state of the built scene.
+    pub(super) fn run_from(
+        &self,
+        name: &str,
+        toml: &str,
+        threads: usize,
+        init: impl FnOnce(&mut crate::sph::Solver),
+    ) -> Result<Ran, ValidateError> {
+        let err = |message: String| ValidateError::Case {
+            case: name.to_string(),
+            message,
+        };
+        let scene_dir = self.dir.join("runs").join(name);
+        std::fs::create_dir_all(&scene_dir).map_err(OutputError::at(&scene_dir))?;
+        let path = scene_dir.join("scenario.toml");
+        std::fs::write(&path, toml).map_err(OutputError::at(&path))?;
+        let scenario = Scenario::parse(toml, &path).map_err(|e| err(e.to_string()))?;
+        let mut scene = Scene::build(scenario, &path).map_err(|e| err(e.to_string()))?;
+        init(&mut scene.solver);
+        let outcome = run_scene(
+            scene,
+            &RunOptions {
+                out_dir: scene_dir.clone(),
+                threads,
+            },
+            &mut |_, _| {},
+        )
+        .map_err(|e| err(e.to_string()))?;
+        if let Some(f) = outcome.failure {
+            return Err(err(format!("the run stopped: {f}")));
+        }
+        Ok(Ran {
+            summary: outcome.summary,
+            scene_dir,
+            solver_particles: outcome.final_particles,
+        })
+    }
+}

@@ -1,0 +1,246 @@
+//! `talus validate`: the verification and validation cases, each run against its reference,
+//! written as a report (tables, plots, the scenarios run) with every result's band.
+//!
+//! Quick cases (CI-sized, a few minutes in all): the steady uniform μ(I) flow in a periodic
+//! strip against Bagnold's profile at one resolution, the dam break against Martin & Moyce,
+//! a steady stream turned by a tall wall against the momentum balance. The full set adds the
+//! Bagnold resolution series and the founding paper's flume: steady depth against slope (the
+//! paper's Fig. 3), the dead-zone length against the weir height (Fig. 5), and one table
+//! comparing the model options on the 1 cm weir (Figs. 6–7).
+//!
+//! ## Where things are
+//!
+//! One file per case family, each an `impl Validator` block that builds its scenarios, runs
+//! them and pushes its [`Check`]s and figures:
+//!
+//! - `bagnold.rs`, `paper_film.rs`: steady films in a periodic strip against closed forms
+//!   (the strip's scene in `strip.rs`);
+//! - `dam_break.rs`, `stream_on_wall.rs`: the fixed scenes under `scenes/`;
+//! - `flume/`: the founding paper's flume (its scene and model options in `flume/mod.rs`;
+//!   Fig. 3 in `slopes.rs`, Fig. 5 in `weirs.rs`, the options' table in `options.rs` with
+//!   Figs. 6–7 in `profile_pressure.rs`; window profiles in `layers.rs`).
+//!
+//! `jobs.rs` runs scenarios (one or several at once); `report.rs` writes the checks and
+//! figures. A new case is a file with its `impl Validator` method, listed in `validate`.
+
+use std::path::{Path, PathBuf};
+
+use crate::output::OutputError;
+use crate::sph::params::ViscousStep;
+
+mod bagnold;
+mod dam_break;
+mod flume;
+mod jobs;
+mod paper_film;
+mod report;
+mod stream_on_wall;
+mod strip;
+
+pub use dam_break::{DAM_BREAK, MARTIN_MOYCE};
+pub use flume::FlumeNumerics;
+pub use stream_on_wall::STREAM_ON_TALL_WALL;
+
+/// One compared quantity.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Check {
+    /// The case it belongs to.
+    pub case: String,
+    /// What is compared.
+    pub quantity: String,
+    /// The reference (exact solution or experiment) and its source.
+    pub reference: String,
+    /// talus's result.
+    pub result: String,
+    /// Their difference, as stated.
+    pub difference: String,
+    /// The band the result must stay in.
+    pub band: String,
+    /// Whether it does. `None`: reported, not banded (a trend shown against the paper).
+    pub pass: Option<bool>,
+    /// Model options of the run.
+    pub options: String,
+}
+
+/// Why validation could not be carried out (a failed band is not an error: see `Check`).
+#[derive(Debug, thiserror::Error)]
+pub enum ValidateError {
+    /// A case could not run or read its results.
+    #[error("validation case {case}: {message}")]
+    Case {
+        /// The case (or run) that failed.
+        case: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// `--case` named a case the chosen set does not have.
+    #[error("no validation case {case:?} in the {set} set; its cases are: {known}")]
+    UnknownCase {
+        /// The name asked for.
+        case: String,
+        /// `full` or `quick`.
+        set: &'static str,
+        /// The set's cases, comma-separated.
+        known: String,
+    },
+    /// The report or a run's files could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// The outcome of `talus validate`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Validation {
+    /// Every check.
+    pub checks: Vec<Check>,
+    /// The report (Markdown).
+    pub report: PathBuf,
+}
+
+impl Validation {
+    /// True when every banded check passed.
+    pub fn passed(&self) -> bool {
+        self.checks.iter().all(|c| c.pass != Some(false))
+    }
+}
+
+/// The scenario spelling of a [`ViscousStep`].
+pub fn viscous_step_key(v: ViscousStep) -> &'static str {
+    match v {
+        ViscousStep::LimitStep => "limit_step",
+        ViscousStep::CapViscosity => "cap_viscosity",
+    }
+}
+
+/// What `talus validate` runs, and how.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ValidateOptions {
+    /// Every case (true) or the quick set.
+    pub full: bool,
+    /// Only these cases of the set (empty: all of them).
+    pub cases: Vec<String>,
+    /// Worker threads in all (0: all cores).
+    pub threads: usize,
+    /// Runs of one case carried out at once, sharing the threads (0 or 1: one at a time).
+    /// A small scene uses one thread poorly, so two one-thread runs get through a sweep
+    /// faster than two two-thread runs one after the other; each run's results are the
+    /// same either way.
+    pub jobs: usize,
+    /// Numerics of the flume cases.
+    pub flume: FlumeNumerics,
+}
+
+impl ValidateOptions {
+    /// The command line that makes this report in `dir`.
+    pub fn command_line(&self, dir: &Path) -> String {
+        let mut c = String::from("talus validate");
+        if !self.full {
+            c += " --quick";
+        }
+        for case in &self.cases {
+            c += &format!(" --case {case}");
+        }
+        let (f, d) = (self.flume, FlumeNumerics::default());
+        if f.dx != d.dx {
+            c += &format!(" --flume-dx {}", f.dx);
+        }
+        if f.sound_speed != d.sound_speed {
+            c += &format!(" --flume-sound-speed {}", f.sound_speed);
+        }
+        if f.viscous_step != d.viscous_step {
+            c += &format!(" --flume-viscous-step {}", viscous_step_key(f.viscous_step));
+        }
+        if self.jobs > 1 {
+            c += &format!(" --jobs {}", self.jobs);
+        }
+        c + &format!(" -o {}", dir.display())
+    }
+}
+
+/// Runs the cases `options` names into `dir`. `progress` hears each case's name as it starts.
+pub fn validate(
+    dir: &Path,
+    options: &ValidateOptions,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Validation, ValidateError> {
+    let full = options.full;
+    let mut v = Validator {
+        dir: dir.to_path_buf(),
+        threads: options.threads,
+        jobs: options.jobs.max(1),
+        flume: options.flume,
+        checks: Vec::new(),
+        figures: Vec::new(),
+    };
+    let mut cases: Vec<(&str, CaseFn)> = if full {
+        vec![
+            ("bagnold", |v| v.bagnold(&[10, 20, 40])),
+            ("paper_film", |v| v.paper_film(&[10, 20, 40], true)),
+            ("dam_break", Validator::dam_break),
+            ("stream_on_wall", Validator::stream_on_wall),
+            ("flume_slopes", Validator::flume_slopes),
+            ("flume_weirs", Validator::flume_weirs),
+            ("flume_options", Validator::flume_options),
+        ]
+    } else {
+        vec![
+            ("bagnold", |v| v.bagnold(&[10])),
+            ("paper_film", |v| v.paper_film(&[10], false)),
+            ("dam_break", Validator::dam_break),
+            ("stream_on_wall", Validator::stream_on_wall),
+        ]
+    };
+    if !options.cases.is_empty() {
+        let known: Vec<&str> = cases.iter().map(|(name, _)| *name).collect();
+        if let Some(bad) = options.cases.iter().find(|c| !known.contains(&c.as_str())) {
+            return Err(ValidateError::UnknownCase {
+                case: bad.clone(),
+                set: if full { "full" } else { "quick" },
+                known: known.join(", "),
+            });
+        }
+        cases.retain(|(name, _)| options.cases.iter().any(|c| c == name));
+    }
+    std::fs::create_dir_all(dir).map_err(OutputError::at(dir))?;
+    for (name, case) in cases {
+        progress(name);
+        // A case that cannot run is a failed check, and the others still run.
+        if let Err(e) = case(&mut v) {
+            v.checks.push(Check {
+                case: name.into(),
+                quantity: "the case runs to its end".into(),
+                reference: String::new(),
+                result: e.to_string(),
+                difference: String::new(),
+                band: "runs".into(),
+                pass: Some(false),
+                options: String::new(),
+            });
+        }
+    }
+    let report = v.write_report(&options.command_line(dir))?;
+    Ok(Validation {
+        checks: v.checks,
+        report,
+    })
+}
+
+/// A case: runs its scenarios and pushes its checks and figures.
+type CaseFn = fn(&mut Validator) -> Result<(), ValidateError>;
+
+/// What the cases share: where and how runs go, and the checks and figures gathered so far
+/// for the report.
+struct Validator {
+    /// The report's directory; runs go under `runs/`, plots under `plots/`.
+    dir: PathBuf,
+    /// Worker threads in all (0: all cores).
+    threads: usize,
+    /// Runs carried out at once by `run_all` (at least 1).
+    jobs: usize,
+    /// Numerics of the flume cases.
+    flume: FlumeNumerics,
+    /// Every check so far, in the report's order.
+    checks: Vec<Check>,
+    /// Every plot so far: (file stem under `plots/`, caption).
+    figures: Vec<(String, String)>,
+}
