@@ -21,7 +21,7 @@
 //!   Figs. 6–7 in `profile_pressure.rs`; window profiles in `layers.rs`).
 //!
 //! `jobs.rs` runs scenarios (one or several at once); `report.rs` writes the checks and
-//! figures. A new case is a file with its `impl Validator` method, listed in `validate`.
+//! figures. A new case is a file with its `impl Validator` method, listed in [`cases`].
 
 use std::path::{Path, PathBuf};
 
@@ -163,7 +163,6 @@ pub fn validate(
     options: &ValidateOptions,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Validation, ValidateError> {
-    let full = options.full;
     let mut v = Validator {
         dir: dir.to_path_buf(),
         threads: options.threads,
@@ -172,35 +171,7 @@ pub fn validate(
         checks: Vec::new(),
         figures: Vec::new(),
     };
-    let mut cases: Vec<(&str, CaseFn)> = if full {
-        vec![
-            ("bagnold", |v| v.bagnold(&[10, 20, 40])),
-            ("paper_film", |v| v.paper_film(&[10, 20, 40], true)),
-            ("dam_break", Validator::dam_break),
-            ("stream_on_wall", Validator::stream_on_wall),
-            ("flume_slopes", Validator::flume_slopes),
-            ("flume_weirs", Validator::flume_weirs),
-            ("flume_options", Validator::flume_options),
-        ]
-    } else {
-        vec![
-            ("bagnold", |v| v.bagnold(&[10])),
-            ("paper_film", |v| v.paper_film(&[10], false)),
-            ("dam_break", Validator::dam_break),
-            ("stream_on_wall", Validator::stream_on_wall),
-        ]
-    };
-    if !options.cases.is_empty() {
-        let known: Vec<&str> = cases.iter().map(|(name, _)| *name).collect();
-        if let Some(bad) = options.cases.iter().find(|c| !known.contains(&c.as_str())) {
-            return Err(ValidateError::UnknownCase {
-                case: bad.clone(),
-                set: if full { "full" } else { "quick" },
-                known: known.join(", "),
-            });
-        }
-        cases.retain(|(name, _)| options.cases.iter().any(|c| c == name));
-    }
+    let cases = selected(options)?;
     std::fs::create_dir_all(dir).map_err(OutputError::at(dir))?;
     for (name, case) in cases {
         progress(name);
@@ -227,6 +198,48 @@ pub fn validate(
 
 /// A case: runs its scenarios and pushes its checks and figures.
 type CaseFn = fn(&mut Validator) -> Result<(), ValidateError>;
+
+/// Every case of the full set (`full`) or of the quick one, in the report's order. The quick
+/// set runs the strip cases at their coarsest resolution only.
+fn cases(full: bool) -> Vec<(&'static str, CaseFn)> {
+    if full {
+        vec![
+            ("bagnold", |v| v.bagnold(&[10, 20, 40])),
+            ("paper_film", |v| v.paper_film(&[10, 20, 40], true)),
+            ("dam_break", Validator::dam_break),
+            ("stream_on_wall", Validator::stream_on_wall),
+            ("flume_slopes", Validator::flume_slopes),
+            ("flume_weirs", Validator::flume_weirs),
+            ("flume_options", Validator::flume_options),
+        ]
+    } else {
+        vec![
+            ("bagnold", |v| v.bagnold(&[10])),
+            ("paper_film", |v| v.paper_film(&[10], false)),
+            ("dam_break", Validator::dam_break),
+            ("stream_on_wall", Validator::stream_on_wall),
+        ]
+    }
+}
+
+/// The cases of the set that `options.cases` names (all of them if it names none); a name
+/// the set lacks is an error before anything runs.
+fn selected(options: &ValidateOptions) -> Result<Vec<(&'static str, CaseFn)>, ValidateError> {
+    let full = options.full;
+    let mut cases = cases(full);
+    if !options.cases.is_empty() {
+        let known: Vec<&str> = cases.iter().map(|(name, _)| *name).collect();
+        if let Some(bad) = options.cases.iter().find(|c| !known.contains(&c.as_str())) {
+            return Err(ValidateError::UnknownCase {
+                case: bad.clone(),
+                set: if full { "full" } else { "quick" },
+                known: known.join(", "),
+            });
+        }
+        cases.retain(|(name, _)| options.cases.iter().any(|c| c == name));
+    }
+    Ok(cases)
+}
 
 /// What the cases share: where and how runs go, and the checks and figures gathered so far
 /// for the report.

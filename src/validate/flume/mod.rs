@@ -151,6 +151,15 @@ impl FlumeModel {
         }
         .to_string()
     }
+
+    /// The row's options for this model at the weirs' slope: the model and its numerics.
+    fn options_at_weir(self, numerics: FlumeNumerics) -> String {
+        format!(
+            "{}; {}",
+            self.describe(),
+            numerics.for_model(self, FLUME_WEIR_SLOPE).describe()
+        )
+    }
 }
 
 /// The founding paper's flume: its hopper's mass flow rate (kg/s).

@@ -7,6 +7,7 @@ use super::super::{Check, ValidateError, Validator};
 use super::layers::{FLOWING_FILL, ThreeLayers, window_layers};
 use super::{BEFORE_WEIR, FLUME_WEIR_SLOPE, FlumeModel, mean_sd};
 use crate::math::Real;
+use crate::measure::velocity_profile::Layer;
 use crate::output::plot::{Chart, Series};
 
 /// The impact of a stream's front on a weir, by definition its first quarter second of
@@ -14,74 +15,90 @@ use crate::output::plot::{Chart, Series};
 /// standard error.
 const IMPACT_WINDOW: Real = 0.25;
 
-impl Validator {
-    /// The 1 cm weir's Fig. 6 (the velocity profile 1 cm upstream of its face: a near-rest
-    /// layer, a sheared layer, a plug) and Fig. 7 (the maximum face pressure against time: a
-    /// peak, then a lower plateau), from one run.
-    pub(super) fn weir_profile_and_pressure(
-        &mut self,
-        ran: &Ran,
-        model: FlumeModel,
-        options: &str,
-        rest_speed: Real,
-    ) -> Result<(), ValidateError> {
-        let dx = self.flume.dx;
-        let layers = window_layers(ran, BEFORE_WEIR)?;
-        let three = ThreeLayers::of(&layers, dx, rest_speed);
-        let [w0, w1] = model.window();
-        let (which, stem) = (model.which(), model.suffix());
-        self.checks.push(Check {
-            case: "flume_options".into(),
-            quantity: format!(
-                "1 cm weir{which}: velocity profile 1 cm upstream of the face, mean over {w0}–{w1} s (Fig. 6)"
-            ),
-            reference: "the paper: a near-rest layer (≈ 0.05 m/s), a sheared layer, a plug ≈ 6 mm"
-                .into(),
-            result: format!(
-                "near rest (u ≤ {rest_speed} m/s) {:.1} mm, sheared {:.1} mm, plug (within 10 % of {:.2} m/s) {:.1} mm; {} layers of fill ≥ {FLOWING_FILL}, {} sparser above",
-                1000.0 * three.rest,
-                1000.0 * three.sheared,
-                three.u_top,
-                1000.0 * three.plug,
-                layers.iter().filter(|l| l.fill >= FLOWING_FILL).count(),
-                layers.iter().filter(|l| l.fill < FLOWING_FILL).count(),
-            ),
-            difference: format!("plug {:+.1} mm", 1000.0 * three.plug - 6.0),
-            band: "all three layers, the plug at least 2 Δx".into(),
-            pass: Some(three.rest > 0.0 && three.sheared > 0.0 && three.plug >= 2.0 * dx - 1e-12),
-            options: options.to_string(),
-        });
-        let mut chart = Chart::new(
-            "1 cm weir: velocity 1 cm upstream of the face",
-            "velocity along the bed u (m/s)",
-            "height above the bed η (m)",
-        );
-        chart.series.push(Series::line(
-            "talus, every layer",
-            layers.iter().map(|l| (l.u_along, l.eta)).collect(),
-        ));
-        chart.series.push(Series::dashed(
-            format!("talus, layers of fill ≥ {FLOWING_FILL}"),
-            layers
-                .iter()
-                .filter(|l| l.fill >= FLOWING_FILL)
-                .map(|l| (l.u_along, l.eta))
-                .collect(),
-        ));
-        self.figure(
-            &format!("weir_velocity_profile{stem}"),
-            &format!("Velocity profile before the 1 cm weir (Fig. 6){which}"),
-            &chart,
-        )?;
+/// The row of Fig. 6: the three layers of the window profile `layers` (spacing `dx`), near
+/// rest up to `rest_speed`, under `model`.
+fn profile_row(
+    model: FlumeModel,
+    options: &str,
+    rest_speed: Real,
+    dx: Real,
+    layers: &[Layer],
+) -> Check {
+    let three = ThreeLayers::of(layers, dx, rest_speed);
+    let [w0, w1] = model.window();
+    let which = model.which();
+    Check {
+        case: "flume_options".into(),
+        quantity: format!(
+            "1 cm weir{which}: velocity profile 1 cm upstream of the face, mean over {w0}–{w1} s (Fig. 6)"
+        ),
+        reference: "the paper: a near-rest layer (≈ 0.05 m/s), a sheared layer, a plug ≈ 6 mm"
+            .into(),
+        result: format!(
+            "near rest (u ≤ {rest_speed} m/s) {:.1} mm, sheared {:.1} mm, plug (within 10 % of {:.2} m/s) {:.1} mm; {} layers of fill ≥ {FLOWING_FILL}, {} sparser above",
+            1000.0 * three.rest,
+            1000.0 * three.sheared,
+            three.u_top,
+            1000.0 * three.plug,
+            layers.iter().filter(|l| l.fill >= FLOWING_FILL).count(),
+            layers.iter().filter(|l| l.fill < FLOWING_FILL).count(),
+        ),
+        difference: format!("plug {:+.1} mm", 1000.0 * three.plug - 6.0),
+        band: "all three layers, the plug at least 2 Δx".into(),
+        pass: Some(three.rest > 0.0 && three.sheared > 0.0 && three.plug >= 2.0 * dx - 1e-12),
+        options: options.to_string(),
+    }
+}
 
-        // Fig. 7: the loading while the stream's front strikes (its first IMPACT_WINDOW after
-        // arrival) against the plateau, mean against mean. The series is spiky, not Gaussian
-        // (single particles strike the face), so no claim is made on its largest value; the
-        // means are compared with their standard errors σ/√n (successive 0.01 s samples are
-        // close to independent: the spikes last one or two samples).
-        let pmax = ran
-            .table("flume_options", "structures.csv")?
-            .pairs("t_s", "w1_pmax_Pa");
+/// Fig. 6's chart: every layer of the profile, and its flowing layers.
+fn profile_chart(layers: &[Layer]) -> Chart {
+    let mut chart = Chart::new(
+        "1 cm weir: velocity 1 cm upstream of the face",
+        "velocity along the bed u (m/s)",
+        "height above the bed η (m)",
+    );
+    chart.series.push(Series::line(
+        "talus, every layer",
+        layers.iter().map(|l| (l.u_along, l.eta)).collect(),
+    ));
+    chart.series.push(Series::dashed(
+        format!("talus, layers of fill ≥ {FLOWING_FILL}"),
+        layers
+            .iter()
+            .filter(|l| l.fill >= FLOWING_FILL)
+            .map(|l| (l.u_along, l.eta))
+            .collect(),
+    ));
+    chart
+}
+
+/// Fig. 7's reading of the face's maximum pressure: the loading while the stream's front
+/// strikes (its first `IMPACT_WINDOW` after arrival) against the plateau, mean against mean.
+/// The series is spiky, not Gaussian (single particles strike the face), so no claim is made
+/// on its largest value; the means are compared with their standard errors σ/√n (successive
+/// 0.01 s samples are close to independent: the spikes last one or two samples).
+struct Pressure {
+    /// When the largest pressure was seen (s).
+    t_peak: Real,
+    /// The largest pressure (Pa).
+    peak: Real,
+    /// The first time the face is loaded (s).
+    arrival: Real,
+    /// Mean over the impact (Pa).
+    impact: Real,
+    /// Its standard error (Pa).
+    se_i: Real,
+    /// Mean over the plateau (Pa).
+    mean: Real,
+    /// Its standard error (Pa).
+    se_p: Real,
+    /// Standard error of their difference.
+    se: Real,
+}
+
+impl Pressure {
+    /// The reading of `pmax` (time, Pa) with the plateau over `[w0, w1]`.
+    fn of(pmax: &[(Real, Real)], [w0, w1]: [Real; 2]) -> Self {
         let (t_peak, peak) = pmax
             .iter()
             .copied()
@@ -101,7 +118,33 @@ impl Validator {
         let (impact, se_i) = stats(arrival, arrival + IMPACT_WINDOW);
         let (mean, se_p) = stats(w0, w1);
         let se = (se_i * se_i + se_p * se_p).sqrt();
-        self.checks.push(Check {
+        Self {
+            t_peak,
+            peak,
+            arrival,
+            impact,
+            se_i,
+            mean,
+            se_p,
+            se,
+        }
+    }
+
+    /// The row of Fig. 7 under `model`.
+    fn row(&self, model: FlumeModel, options: &str) -> Check {
+        let Self {
+            t_peak,
+            peak,
+            arrival,
+            impact,
+            se_i,
+            mean,
+            se_p,
+            se,
+        } = *self;
+        let [w0, w1] = model.window();
+        let which = model.which();
+        Check {
             case: "flume_options".into(),
             quantity: format!("1 cm weir{which}: maximum face pressure against time (Fig. 7)"),
             reference: "the paper: a peak (≈ 250 Pa), then a lower plateau".into(),
@@ -115,8 +158,63 @@ impl Validator {
             band: "the impact's mean above the plateau's by more than 3 standard errors".into(),
             pass: Some(impact - mean > 3.0 * se),
             options: options.to_string(),
-        });
+        }
+    }
+}
+
+impl Validator {
+    /// The 1 cm weir's Fig. 6 (the velocity profile 1 cm upstream of its face: a near-rest
+    /// layer, a sheared layer, a plug) and Fig. 7 (the maximum face pressure against time: a
+    /// peak, then a lower plateau), from one run.
+    pub(super) fn weir_profile_and_pressure(
+        &mut self,
+        ran: &Ran,
+        model: FlumeModel,
+        options: &str,
+        rest_speed: Real,
+    ) -> Result<(), ValidateError> {
+        self.weir_profile(ran, model, options, rest_speed)?;
+        self.weir_pressure(ran, model, options)
+    }
+
+    /// Fig. 6: the row and the plot of the profile before the weir.
+    fn weir_profile(
+        &mut self,
+        ran: &Ran,
+        model: FlumeModel,
+        options: &str,
+        rest_speed: Real,
+    ) -> Result<(), ValidateError> {
+        let layers = window_layers(ran, BEFORE_WEIR)?;
+        let row = profile_row(model, options, rest_speed, self.flume.dx, &layers);
+        self.checks.push(row);
+        self.figure(
+            &format!("weir_velocity_profile{}", model.suffix()),
+            &format!(
+                "Velocity profile before the 1 cm weir (Fig. 6){}",
+                model.which()
+            ),
+            &profile_chart(&layers),
+        )
+    }
+
+    /// Fig. 7: the row and the plot of the face pressure, with the momentum balance's row
+    /// between them.
+    fn weir_pressure(
+        &mut self,
+        ran: &Ran,
+        model: FlumeModel,
+        options: &str,
+    ) -> Result<(), ValidateError> {
+        let [w0, w1] = model.window();
+        let (which, stem) = (model.which(), model.suffix());
+        let pmax = ran
+            .table("flume_options", "structures.csv")?
+            .pairs("t_s", "w1_pmax_Pa");
+        let pressure = Pressure::of(&pmax, [w0, w1]);
+        self.checks.push(pressure.row(model, options));
         self.weir_momentum_balance(ran, model, options, &which)?;
+        let mean = pressure.mean;
         let mut chart = Chart::new(
             "1 cm weir: maximum face pressure",
             "time t (s)",
