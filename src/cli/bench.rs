@@ -1,0 +1,100 @@
+//! `talus bench`: solver throughput on a water dam break and a granular flume block, one CSV
+//! row on stdout per case, particle count and thread count.
+
+use talus::bench::BenchRow;
+
+use super::exit::CliError;
+
+/// A `talus bench` case.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
+pub enum BenchCase {
+    /// A water column a × 2a (a = 0.1 m) in a closed tank.
+    DamBreak,
+    /// A block of glass beads on the paper's 30° flume, Table 1 rheology.
+    Granular,
+}
+
+impl BenchCase {
+    /// The case's name in the library and in the CSV's `case` column.
+    fn name(self) -> &'static str {
+        match self {
+            Self::DamBreak => "dam break",
+            Self::Granular => "granular flume",
+        }
+    }
+
+    /// The case's scenario (TOML) with about `n` particles.
+    fn scenario(self, n: usize) -> String {
+        match self {
+            Self::DamBreak => talus::bench::dam_break_scenario(n),
+            Self::Granular => talus::bench::granular_scenario(n),
+        }
+    }
+}
+
+/// Arguments of `talus bench`.
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    /// Particle counts, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "10000,100000,1000000")]
+    pub sizes: Vec<usize>,
+    /// Thread counts, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    pub threads: Vec<usize>,
+    /// Steps per timed batch.
+    #[arg(long, default_value_t = 20)]
+    pub steps: usize,
+    /// Timed batches (the figures are their medians).
+    #[arg(long, default_value_t = 5)]
+    pub repeats: usize,
+    /// Simulated time (s) to run before timing, so that the flow is under way: 0 times the
+    /// first steps from the initial lattice; 0.1 has the dam-break column half collapsed
+    /// (T = t √(2g/a) = 1.4) and the granular block sliding.
+    #[arg(long, default_value_t = 0.0)]
+    pub flow_time: f64,
+    /// Cases, comma-separated: `dam_break`, `granular`.
+    #[arg(long, value_delimiter = ',', default_value = "dam_break,granular")]
+    pub cases: Vec<BenchCase>,
+}
+
+/// The CSV header on stdout.
+const HEADER: &str = "case,particles,threads,flow_time_s,particle_steps_per_s,wall_s_per_simulated_s,bytes_per_particle,dt_s";
+
+/// Measures every case at every size and thread count, printing each row as it is made; the
+/// first case that cannot run stops the benchmark.
+pub fn bench(args: BenchArgs) -> Result<(), CliError> {
+    println!("{HEADER}");
+    for &case in &args.cases {
+        for &n in &args.sizes {
+            let toml = case.scenario(n);
+            for &t in &args.threads {
+                let r = talus::bench::measure(
+                    case.name(),
+                    &toml,
+                    t,
+                    args.steps,
+                    args.repeats,
+                    args.flow_time,
+                )?;
+                print_row(&r, args.flow_time);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One CSV row of `HEADER`.
+fn print_row(r: &BenchRow, flow_time: f64) {
+    println!(
+        "{},{},{},{},{:.4e},{:.4e},{:.1},{:.3e}",
+        r.case,
+        r.particles,
+        r.threads,
+        flow_time,
+        r.particle_steps_per_s,
+        r.wall_per_simulated_s,
+        r.bytes_per_particle,
+        r.dt
+    );
+}

@@ -1,0 +1,124 @@
+//! `talus converge`: one scenario at successive particle spacings (and optional TOML
+//! overrides), each run's cost and headline results with their estimated error, and the
+//! chart of error against wall time.
+
+use std::path::PathBuf;
+
+use anyhow::anyhow;
+use talus::converge::{Before, Convergence, Level};
+
+use super::exit::CliError;
+
+/// Arguments of `talus converge`.
+#[derive(clap::Args)]
+pub struct ConvergeArgs {
+    /// The scenario file (TOML); its `numerics.dx` is the finest spacing unless `--dx`.
+    pub scenario: PathBuf,
+    /// Spacings to run (m), comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub dx: Option<Vec<f64>>,
+    /// Number of spacings: the scenario's dx and dx × 2, × 4, … (ignored with --dx).
+    #[arg(long, default_value_t = 3)]
+    pub levels: u32,
+    /// Relative error (%) a result must be within; names the coarsest spacing that is.
+    #[arg(long)]
+    pub tolerance: Option<f64>,
+    /// Also run each level with this TOML override (`key=value`), repeatable, e.g.
+    /// `--compare numerics.gradient_correction=true`.
+    #[arg(long)]
+    pub compare: Vec<String>,
+    /// An earlier study to draw on the same axes, dashed: `LABEL=PATH` of its
+    /// convergence.csv (repeatable), e.g. `--before "before 0d33ebe=old/convergence.csv"`.
+    #[arg(long)]
+    pub before: Vec<String>,
+    /// Output directory. Default: runs/<scenario name>-converge.
+    #[arg(short, long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+}
+
+/// `LABEL=PATH` of an earlier study's convergence.csv.
+fn parse_before(value: &str) -> Result<Before, CliError> {
+    let (label, path) = value.split_once('=').ok_or_else(|| {
+        CliError::Input(anyhow!(
+            "--before {value:?}: expected LABEL=PATH of a convergence.csv"
+        ))
+    })?;
+    Ok(Before {
+        label: label.to_string(),
+        csv: PathBuf::from(path),
+    })
+}
+
+/// Runs the study into its directory and prints each run and, with a tolerance, the
+/// coarsest spacing within it.
+pub fn converge(args: ConvergeArgs) -> Result<(), CliError> {
+    let before = args
+        .before
+        .iter()
+        .map(|b| parse_before(b))
+        .collect::<Result<Vec<_>, _>>()?;
+    let spacings = match args.dx {
+        Some(v) => v,
+        None => {
+            let dx = talus::scenario::Scenario::load(&args.scenario)?.numerics.dx;
+            (0..args.levels.max(1))
+                .map(|k| dx * 2f64.powi(k as i32))
+                .collect()
+        }
+    };
+    if let Some(bad) = spacings.iter().find(|d| !(d.is_finite() && **d > 0.0)) {
+        return Err(CliError::Input(anyhow!(
+            "--dx: expected positive spacings in m, got {bad}"
+        )));
+    }
+    let dir = args
+        .out
+        .unwrap_or_else(|| super::default_run_dir(&args.scenario, "-converge"));
+    let mut progress = |option: &str, dx: f64| eprintln!("  run: Δx = {dx} m ({option}) …");
+    let c = talus::converge::converge(
+        &args.scenario,
+        &spacings,
+        &args.compare,
+        args.tolerance.map(|t| t / 100.0),
+        &before,
+        &dir,
+        args.threads,
+        &mut progress,
+    )?;
+    say_study(&c);
+    eprintln!("results: {}", dir.join("convergence.md").display());
+    Ok(())
+}
+
+/// One line per run, then the spacings chosen by the tolerance.
+fn say_study(c: &Convergence) {
+    for l in &c.levels {
+        eprintln!(
+            "  {} Δx = {} m: {} particles, {:.1} s, {:.2e} particle-steps, {} bytes; {}",
+            l.option,
+            l.dx,
+            l.particles,
+            l.wall_time_s,
+            l.particle_steps as f64,
+            l.peak_bytes,
+            results(l)
+        );
+    }
+    for m in &c.chosen {
+        eprintln!("  {m}");
+    }
+}
+
+/// A run's headline results that it has, each with its estimated error.
+fn results(l: &Level) -> String {
+    l.results
+        .iter()
+        .zip(&l.errors)
+        .filter(|(r, _)| r.1.is_finite())
+        .map(|(r, e)| format!("{} = {:.4} (error {:.2} %)", r.0, r.1, 100.0 * e))
+        .collect::<Vec<_>>()
+        .join(", ")
+}

@@ -1,0 +1,22 @@
+//! The subcommands of `talus`, one module each: its arguments (a clap `Args` struct) and the
+//! function that carries it out; [`exit`] turns that function's result into the exit code.
+
+pub mod bench;
+pub mod converge;
+pub mod exit;
+pub mod profile;
+pub mod report;
+pub mod run;
+pub mod validate;
+
+use std::path::{Path, PathBuf};
+
+/// `runs/<stem of the scenario file><suffix>`, the default output directory of `talus run`
+/// and `talus converge` (`runs/run<suffix>` for a path without a file name).
+pub fn default_run_dir(scenario: &Path, suffix: &str) -> PathBuf {
+    let stem = scenario
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "run".into());
+    PathBuf::from("runs").join(format!("{stem}{suffix}"))
+}

@@ -1,0 +1,85 @@
+//! `talus profile`: a DEM sampled along a flow path, written as the profile z(s) in CSV and,
+//! optionally, an SVG plot.
+
+use std::path::{Path, PathBuf};
+
+use talus::terrain::extract::Extracted;
+
+use super::exit::CliError;
+
+/// Arguments of `talus profile`.
+#[derive(clap::Args)]
+pub struct ProfileArgs {
+    /// DEM raster (ESRI ASCII grid, .asc).
+    #[arg(long)]
+    pub dem: PathBuf,
+    /// Flow path: CSV of x_m,y_m vertices or GeoJSON LineString.
+    #[arg(long)]
+    pub path: PathBuf,
+    /// Sampling spacing along the path (m). Default: half a DEM cell.
+    #[arg(long)]
+    pub spacing: Option<f64>,
+    /// Output CSV.
+    #[arg(short, long, default_value = "profile.csv")]
+    pub out: PathBuf,
+    /// Also write an SVG plot of the profile.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+/// Reads the DEM and the path, samples the profile and writes it (and its plot).
+pub fn profile(args: ProfileArgs) -> Result<(), CliError> {
+    let ProfileArgs {
+        dem,
+        path,
+        spacing,
+        out,
+        plot,
+    } = args;
+    if let Some(s) = spacing
+        && !(s.is_finite() && s > 0.0)
+    {
+        return Err(talus::terrain::TerrainError::Csv {
+            origin: "--spacing".into(),
+            line: 0,
+            message: format!("expected a positive spacing in m, got {s}"),
+        }
+        .into());
+    }
+    let grid = talus::terrain::read_dem(&dem)?;
+    let line = talus::terrain::path::read(&path)?;
+    let ex = talus::terrain::extract::extract(&grid, &line, spacing)?;
+    if ex.reversed {
+        eprintln!(
+            "note: {} runs uphill; it was flipped so that s grows downhill",
+            path.display()
+        );
+    }
+    talus::output::profile::write_csv(
+        &out,
+        &ex,
+        &dem.display().to_string(),
+        &path.display().to_string(),
+    )?;
+    say_written(&ex, &out);
+    if let Some(p) = plot {
+        let title = format!("{} along {}", dem.display(), path.display());
+        talus::output::profile::write_svg(&p, &ex, &title)?;
+        eprintln!("plot: {}", p.display());
+    }
+    Ok(())
+}
+
+/// One line on stderr: how many samples, how far apart, over what length and heights.
+fn say_written(ex: &Extracted, out: &Path) {
+    let last = ex.samples.last().map_or(0.0, |p| p.s);
+    eprintln!(
+        "{} samples every {} m over {:.1} m of path, z {:.1} m to {:.1} m: {}",
+        ex.samples.len(),
+        ex.spacing,
+        last,
+        ex.samples[0].z,
+        ex.samples[ex.samples.len() - 1].z,
+        out.display()
+    );
+}

@@ -1,0 +1,186 @@
+//! `talus run`: a scenario run from start to end into a run directory, with a start-up
+//! report, a progress bar and a closing summary on stderr.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use anyhow::anyhow;
+use indicatif::{ProgressBar, ProgressStyle};
+use talus::measure::cut::CutInfluence;
+use talus::output::summary::Summary;
+use talus::run::{RunOptions, prepare, run_scene};
+use talus::scenario::scene::DerivedNumerics;
+
+use super::exit::CliError;
+
+/// Arguments of `talus run`.
+#[derive(clap::Args)]
+pub struct RunArgs {
+    /// The scenario file (TOML).
+    pub scenario: PathBuf,
+    /// Run directory. Default: runs/<scenario name>.
+    #[arg(short, long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// No progress bar, no start-up report.
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// Do not draw the plots and the HTML report at the end (`talus report` makes them
+    /// later).
+    #[arg(long)]
+    pub no_report: bool,
+}
+
+/// Runs the scenario, writes its run directory and (unless `--no-report`) its report; a run
+/// that the solver stopped is [`CliError::Stopped`], after its files are written.
+pub fn run(args: RunArgs) -> Result<(), CliError> {
+    let RunArgs {
+        scenario,
+        out,
+        threads,
+        quiet,
+        no_report,
+    } = args;
+    let scene = prepare(&scenario)?;
+    let out_dir = out.unwrap_or_else(|| super::default_run_dir(&scenario, ""));
+    if !quiet {
+        say_start(&scenario, &scene.derived, &out_dir);
+    }
+    let bar = progress_bar(quiet);
+    let bar_ref = bar.clone();
+    let mut progress = move |t: f64, t_end: f64| {
+        if let Some(b) = &bar_ref {
+            b.set_position((1000.0 * t / t_end) as u64);
+            b.set_message(format!("t = {t:.3} / {t_end} s"));
+        }
+    };
+    let options = RunOptions {
+        out_dir: out_dir.clone(),
+        threads,
+    };
+    let outcome = run_scene(scene, &options, &mut progress)
+        .map_err(|e| CliError::from(e).context(format!("running {}", scenario.display())))?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    if !quiet {
+        say_end(&outcome.summary, &out_dir);
+    }
+    if !no_report {
+        // Also after a failed run: the report says why it stopped. Whatever goes wrong here,
+        // it is with the files the run has just written, so it is an output failure.
+        let files = talus::output::report::write(&out_dir).map_err(|e| {
+            CliError::Output(
+                anyhow::Error::new(e)
+                    .context(format!("drawing the report of {}", out_dir.display())),
+            )
+        })?;
+        if !quiet {
+            eprintln!("  report: {}", files.html.display());
+        }
+    }
+    match &outcome.failure {
+        Some(e) => Err(CliError::Stopped(anyhow!(
+            "the run stopped: {e}\n  everything written until then is kept in {}",
+            out_dir.display()
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// A progress bar on stderr, only when it is a terminal and the run is not quiet.
+fn progress_bar(quiet: bool) -> Option<ProgressBar> {
+    if quiet || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = ProgressBar::new(1000);
+    bar.set_style(
+        ProgressStyle::with_template("  [{elapsed_precise}] {bar:40} {msg} (eta {eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    Some(bar)
+}
+
+/// The start-up report: the derived numerics, the terrain extracted from a DEM, the run
+/// directory.
+fn say_start(scenario: &Path, d: &DerivedNumerics, out_dir: &Path) {
+    let l = &d.initial_time_step_limits_s;
+    eprintln!("talus: {}", scenario.display());
+    eprintln!(
+        "  particles {}   h = {:.4e} m   support 2h = {:.4e} m   particle mass = {:.4e} kg/m   wall segments {}",
+        d.particles, d.h_m, d.support_m, d.particle_mass_kg_per_m, d.wall_segments
+    );
+    eprintln!(
+        "  time-step limits at start: acoustic {:.3e} s, force {:.3e} s, viscous {:.3e} s",
+        l.acoustic, l.force, l.viscous
+    );
+    if let Some(p) = &d.dem_profile {
+        eprintln!(
+            "  terrain: {} along {}{}: {} samples every {} m, simplified to {} segments (tolerance {} m, largest elevation error {:.4} m)",
+            p.dem,
+            p.path,
+            if p.path_reversed {
+                " (path flipped to run downhill)"
+            } else {
+                ""
+            },
+            p.samples,
+            p.spacing_m,
+            p.segments,
+            p.simplify_tolerance_m,
+            p.simplify_max_error_m
+        );
+    }
+    eprintln!("  output: {}", out_dir.display());
+}
+
+/// The closing summary: how the run ended, its headline results, the guards that acted and
+/// whether a cut terrain influenced it.
+fn say_end(s: &Summary, out_dir: &Path) {
+    eprintln!(
+        "  {}: {} steps to t = {:.4} s in {:.1} s ({:.2e} particle-steps/s, {} threads)",
+        s.stop_reason,
+        s.steps,
+        s.end_time_s,
+        s.run.wall_time_s,
+        s.run.particle_steps_per_s,
+        s.run.threads
+    );
+    eprintln!(
+        "  runout s = {:.3} m (travel angle {:.1}°), max speed {:.3} m/s, wall guard {} times, outflow {} particles, escaped {}",
+        s.runout.runout_s_m,
+        s.runout.travel_angle_deg,
+        s.max_speed_m_s,
+        s.guards.wall_guard,
+        s.particles.outflow_downstream + s.particles.outflow_upstream,
+        s.particles.escaped
+    );
+    if let Some(zeta) = s.guards.viscosity_cap_last_pa_s {
+        eprintln!(
+            "  viscous_step = cap_viscosity: apparent viscosity lowered in {} particle-steps, to {:.3} Pa·s (at ρ₀) in the last step",
+            s.guards.viscosity_capped_particle_steps, zeta
+        );
+    }
+    if let Some(c) = &s.terrain_cut {
+        say_cut(c);
+    }
+    eprintln!("  results in {}", out_dir.display());
+}
+
+/// Whether the terrain cut to `terrain.keep` influenced the run, and by what signs.
+fn say_cut(c: &CutInfluence) {
+    let [a, b] = c.kept_m;
+    if c.influenced {
+        eprintln!("  terrain.keep = [{a}, {b}] m influenced the run:");
+        for sign in &c.signs {
+            eprintln!("    {sign}");
+        }
+    } else {
+        eprintln!(
+            "  terrain.keep = [{a}, {b}] m: no sign that the cut influenced the run (no outflow through a cut end, no end wall at a cut end loaded, every dead zone downstream of s = {:.4} m)",
+            c.dead_zone_limit_m
+        );
+    }
+}
