@@ -37,16 +37,21 @@ impl BenchCase {
 #[derive(clap::Args)]
 pub struct BenchArgs {
     /// Particle counts, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "10000,100000,1000000")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "10000,100000,1000000",
+        value_parser = super::at_least_one
+    )]
     pub sizes: Vec<usize>,
     /// Thread counts, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "1,2")]
     pub threads: Vec<usize>,
     /// Steps per timed batch.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = super::at_least_one)]
     pub steps: usize,
     /// Timed batches (the figures are their medians).
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = 5, value_parser = super::at_least_one)]
     pub repeats: usize,
     /// Simulated time (s) to run before timing, so that the flow is under way: 0 times the
     /// first steps from the initial lattice; 0.1 has the dam-break column half collapsed

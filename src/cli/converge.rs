@@ -4,7 +4,6 @@
 
 use std::path::PathBuf;
 
-use anyhow::anyhow;
 use talus::converge::{Before, Convergence, Level};
 
 use super::exit::CliError;
@@ -15,11 +14,11 @@ pub struct ConvergeArgs {
     /// The scenario file (TOML); its `numerics.dx` is the finest spacing unless `--dx`.
     pub scenario: PathBuf,
     /// Spacings to run (m), comma-separated.
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', value_parser = super::positive)]
     pub dx: Option<Vec<f64>>,
     /// Number of spacings: the scenario's dx and dx × 2, × 4, … (ignored with --dx).
-    #[arg(long, default_value_t = 3)]
-    pub levels: u32,
+    #[arg(long, default_value_t = 3, value_parser = super::at_least_one)]
+    pub levels: usize,
     /// Relative error (%) a result must be within; names the coarsest spacing that is.
     #[arg(long)]
     pub tolerance: Option<f64>,
@@ -29,8 +28,8 @@ pub struct ConvergeArgs {
     pub compare: Vec<String>,
     /// An earlier study to draw on the same axes, dashed: `LABEL=PATH` of its
     /// convergence.csv (repeatable), e.g. `--before "before 0d33ebe=old/convergence.csv"`.
-    #[arg(long)]
-    pub before: Vec<String>,
+    #[arg(long, value_parser = parse_before)]
+    pub before: Vec<Before>,
     /// Output directory. Default: runs/<scenario name>-converge.
     #[arg(short, long)]
     pub out: Option<PathBuf>,
@@ -39,13 +38,11 @@ pub struct ConvergeArgs {
     pub threads: usize,
 }
 
-/// `LABEL=PATH` of an earlier study's convergence.csv.
-fn parse_before(value: &str) -> Result<Before, CliError> {
-    let (label, path) = value.split_once('=').ok_or_else(|| {
-        CliError::Input(anyhow!(
-            "--before {value:?}: expected LABEL=PATH of a convergence.csv"
-        ))
-    })?;
+/// A clap value parser: `LABEL=PATH` of an earlier study's convergence.csv.
+fn parse_before(value: &str) -> Result<Before, String> {
+    let (label, path) = value
+        .split_once('=')
+        .ok_or("expected LABEL=PATH of a convergence.csv")?;
     Ok(Before {
         label: label.to_string(),
         csv: PathBuf::from(path),
@@ -55,25 +52,13 @@ fn parse_before(value: &str) -> Result<Before, CliError> {
 /// Runs the study into its directory and prints each run and, with a tolerance, the
 /// coarsest spacing within it.
 pub fn converge(args: ConvergeArgs) -> Result<(), CliError> {
-    let before = args
-        .before
-        .iter()
-        .map(|b| parse_before(b))
-        .collect::<Result<Vec<_>, _>>()?;
     let spacings = match args.dx {
         Some(v) => v,
         None => {
             let dx = talus::scenario::Scenario::load(&args.scenario)?.numerics.dx;
-            (0..args.levels.max(1))
-                .map(|k| dx * 2f64.powi(k as i32))
-                .collect()
+            (0..args.levels).map(|k| dx * 2f64.powi(k as i32)).collect()
         }
     };
-    if let Some(bad) = spacings.iter().find(|d| !(d.is_finite() && **d > 0.0)) {
-        return Err(CliError::Input(anyhow!(
-            "--dx: expected positive spacings in m, got {bad}"
-        )));
-    }
     let dir = args
         .out
         .unwrap_or_else(|| super::default_run_dir(&args.scenario, "-converge"));
@@ -83,7 +68,7 @@ pub fn converge(args: ConvergeArgs) -> Result<(), CliError> {
         &spacings,
         &args.compare,
         args.tolerance.map(|t| t / 100.0),
-        &before,
+        &args.before,
         &dir,
         args.threads,
         &mut progress,

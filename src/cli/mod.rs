@@ -20,3 +20,25 @@ pub fn default_run_dir(scenario: &Path, suffix: &str) -> PathBuf {
         .unwrap_or_else(|| "run".into());
     PathBuf::from("runs").join(format!("{stem}{suffix}"))
 }
+
+/// A clap value parser: a positive, finite number (NaN, infinities, zero and negatives are
+/// rejected).
+pub fn positive(value: &str) -> Result<f64, String> {
+    let v: f64 = value
+        .parse()
+        .map_err(|e: std::num::ParseFloatError| e.to_string())?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err("expected a positive, finite number".into())
+    }
+}
+
+/// A clap value parser: a count of at least 1 (of steps, batches, particles, spacings).
+pub fn at_least_one(value: &str) -> Result<usize, String> {
+    match value.parse::<usize>() {
+        Ok(0) => Err("expected at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(e.to_string()),
+    }
+}

@@ -17,7 +17,7 @@ pub struct ProfileArgs {
     #[arg(long)]
     pub path: PathBuf,
     /// Sampling spacing along the path (m). Default: half a DEM cell.
-    #[arg(long)]
+    #[arg(long, value_parser = super::positive)]
     pub spacing: Option<f64>,
     /// Output CSV.
     #[arg(short, long, default_value = "profile.csv")]
@@ -36,16 +36,6 @@ pub fn profile(args: ProfileArgs) -> Result<(), CliError> {
         out,
         plot,
     } = args;
-    if let Some(s) = spacing
-        && !(s.is_finite() && s > 0.0)
-    {
-        return Err(talus::terrain::TerrainError::Csv {
-            origin: "--spacing".into(),
-            line: 0,
-            message: format!("expected a positive spacing in m, got {s}"),
-        }
-        .into());
-    }
     let grid = talus::terrain::read_dem(&dem)?;
     let line = talus::terrain::path::read(&path)?;
     let ex = talus::terrain::extract::extract(&grid, &line, spacing)?;

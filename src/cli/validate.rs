@@ -9,6 +9,36 @@ use talus::validate::{FlumeNumerics, ValidateOptions, Validation};
 
 use super::exit::CliError;
 
+/// `numerics.viscous_step` of the flume cases, spelled as in a scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
+pub enum ViscousStepArg {
+    /// Cut the step to the viscous limit: the paper's model unchanged, about five times
+    /// slower.
+    LimitStep,
+    /// Step at the acoustic and force limits and lower any apparent viscosity above what that
+    /// step carries.
+    CapViscosity,
+}
+
+impl From<ViscousStepArg> for ViscousStep {
+    fn from(v: ViscousStepArg) -> Self {
+        match v {
+            ViscousStepArg::LimitStep => Self::LimitStep,
+            ViscousStepArg::CapViscosity => Self::CapViscosity,
+        }
+    }
+}
+
+impl From<ViscousStep> for ViscousStepArg {
+    fn from(v: ViscousStep) -> Self {
+        match v {
+            ViscousStep::LimitStep => Self::LimitStep,
+            ViscousStep::CapViscosity => Self::CapViscosity,
+        }
+    }
+}
+
 /// Arguments of `talus validate`.
 #[derive(clap::Args)]
 pub struct ValidateArgs {
@@ -28,16 +58,21 @@ pub struct ValidateArgs {
     /// faster as one-thread runs side by side; results do not change).
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
-    /// Particle spacing of the flume cases (m). Default 0.0015 (Table 1).
-    #[arg(long)]
-    pub flume_dx: Option<f64>,
-    /// Speed of sound of the flume cases (m/s). Default 20 (Table 1); the frictionless bed's
-    /// run raises it to ten times its stream's free-fall speed at the weir.
-    #[arg(long)]
-    pub flume_sound_speed: Option<f64>,
-    /// numerics.viscous_step of the flume cases: cap_viscosity (default) or limit_step.
-    #[arg(long)]
-    pub flume_viscous_step: Option<String>,
+    /// Particle spacing of the flume cases (m); the default is Table 1's.
+    #[arg(long, default_value_t = FlumeNumerics::default().dx, value_parser = super::positive)]
+    pub flume_dx: f64,
+    /// Speed of sound of the flume cases (m/s); the default is Table 1's. The frictionless
+    /// bed's run raises it to ten times its stream's free-fall speed at the weir if it is
+    /// lower.
+    #[arg(
+        long,
+        default_value_t = FlumeNumerics::default().sound_speed,
+        value_parser = super::positive
+    )]
+    pub flume_sound_speed: f64,
+    /// numerics.viscous_step of the flume cases.
+    #[arg(long, value_enum, default_value_t = FlumeNumerics::default().viscous_step.into())]
+    pub flume_viscous_step: ViscousStepArg,
 }
 
 /// Runs the cases, prints every check and writes the report; a result outside its band is
@@ -51,11 +86,11 @@ pub fn validate(args: ValidateArgs) -> Result<(), CliError> {
         cases: args.cases,
         threads: args.threads,
         jobs: args.jobs,
-        flume: flume_numerics(
-            args.flume_dx,
-            args.flume_sound_speed,
-            args.flume_viscous_step.as_deref(),
-        )?,
+        flume: FlumeNumerics {
+            dx: args.flume_dx,
+            sound_speed: args.flume_sound_speed,
+            viscous_step: args.flume_viscous_step.into(),
+        },
     };
     let mut progress = |case: &str| eprintln!("  case {case} …");
     let v = talus::validate::validate(&dir, &options, &mut progress)?;
@@ -66,38 +101,6 @@ pub fn validate(args: ValidateArgs) -> Result<(), CliError> {
     } else {
         Err(CliError::Stopped(anyhow!("a result left its band")))
     }
-}
-
-/// The flume cases' numerics: the library's defaults, less what the flags give.
-fn flume_numerics(
-    dx: Option<f64>,
-    sound_speed: Option<f64>,
-    viscous_step: Option<&str>,
-) -> Result<FlumeNumerics, CliError> {
-    let mut flume = FlumeNumerics::default();
-    for (flag, value) in [("--flume-dx", dx), ("--flume-sound-speed", sound_speed)] {
-        if let Some(v) = value
-            && !(v > 0.0 && v.is_finite())
-        {
-            return Err(CliError::Input(anyhow!(
-                "{flag} must be a positive number, got {v}"
-            )));
-        }
-    }
-    flume.dx = dx.unwrap_or(flume.dx);
-    flume.sound_speed = sound_speed.unwrap_or(flume.sound_speed);
-    if let Some(key) = viscous_step {
-        flume.viscous_step = match key {
-            "limit_step" => ViscousStep::LimitStep,
-            "cap_viscosity" => ViscousStep::CapViscosity,
-            other => {
-                return Err(CliError::Input(anyhow!(
-                    "--flume-viscous-step must be limit_step or cap_viscosity, got {other:?}"
-                )));
-            }
-        };
-    }
-    Ok(flume)
 }
 
 /// One line per check: pass, FAIL or info, the result against its reference and band.
