@@ -27,7 +27,7 @@ enum Command {
     /// Run a scenario and write its results to a run directory.
     Run(cli::run::RunArgs),
     /// Measure solver throughput (particle-steps per second, wall seconds per simulated second,
-    /// bytes per particle) on a water dam break and a granular flume block.
+    /// bytes per particle) on a water dam break and a granular flume block, as CSV on stdout.
     Bench(cli::bench::BenchArgs),
     /// Run a scenario at successive particle spacings: each run's cost, its headline results
     /// and their estimated error, and the chart of error against wall time.

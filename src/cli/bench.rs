@@ -11,7 +11,8 @@ use super::exit::CliError;
 pub enum BenchCase {
     /// A water column a × 2a (a = 0.1 m) in a closed tank.
     DamBreak,
-    /// A block of glass beads on the paper's 30° flume, Table 1 rheology.
+    /// A block of glass beads on the paper's 30° flume, Table 1 rheology,
+    /// frictionless bed.
     Granular,
 }
 
@@ -36,7 +37,7 @@ impl BenchCase {
 /// Arguments of `talus bench`.
 #[derive(clap::Args)]
 pub struct BenchArgs {
-    /// Particle counts, comma-separated.
+    /// Particle counts, comma-separated (each case lays out about that many).
     #[arg(
         long,
         value_delimiter = ',',
@@ -44,7 +45,7 @@ pub struct BenchArgs {
         value_parser = super::at_least_one
     )]
     pub sizes: Vec<usize>,
-    /// Thread counts, comma-separated.
+    /// Thread counts, comma-separated; 0 uses all cores.
     #[arg(long, value_delimiter = ',', default_value = "1,2")]
     pub threads: Vec<usize>,
     /// Steps per timed batch.
@@ -58,7 +59,7 @@ pub struct BenchArgs {
     /// (T = t √(2g/a) = 1.4) and the granular block sliding.
     #[arg(long, default_value_t = 0.0)]
     pub flow_time: f64,
-    /// Cases, comma-separated: `dam_break`, `granular`.
+    /// Cases, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "dam_break,granular")]
     pub cases: Vec<BenchCase>,
 }

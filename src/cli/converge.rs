@@ -13,27 +13,30 @@ use super::exit::CliError;
 pub struct ConvergeArgs {
     /// The scenario file (TOML); its `numerics.dx` is the finest spacing unless `--dx`.
     pub scenario: PathBuf,
-    /// Spacings to run (m), comma-separated.
+    /// Spacings to run (m), comma-separated, in any order (run coarse to fine); the
+    /// scenario's `numerics.dx` and `--levels` are then ignored.
     #[arg(long, value_delimiter = ',', value_parser = super::positive)]
     pub dx: Option<Vec<f64>>,
     /// Number of spacings: the scenario's dx and dx × 2, × 4, … (ignored with --dx).
     #[arg(long, default_value_t = 3, value_parser = super::at_least_one)]
     pub levels: usize,
-    /// Relative error (%) a result must be within; names the coarsest spacing that is.
+    /// Relative error (%) a result must be within; names, per option and result, the
+    /// coarsest spacing that is.
     #[arg(long)]
     pub tolerance: Option<f64>,
-    /// Also run each level with this TOML override (`key=value`), repeatable, e.g.
-    /// `--compare numerics.gradient_correction=true`.
+    /// Also run every spacing with this TOML override (`key=value`), e.g.
+    /// `--compare numerics.gradient_correction=true`. Repeatable: each override is a series
+    /// of its own, beside the scenario as given.
     #[arg(long)]
     pub compare: Vec<String>,
     /// An earlier study to draw on the same axes, dashed: `LABEL=PATH` of its
-    /// convergence.csv (repeatable), e.g. `--before "before 0d33ebe=old/convergence.csv"`.
+    /// convergence.csv (repeatable), e.g. `--before "before=old/convergence.csv"`.
     #[arg(long, value_parser = parse_before)]
     pub before: Vec<Before>,
-    /// Output directory. Default: runs/<scenario name>-converge.
+    /// Output directory. Default: runs/<scenario file name without its extension>-converge.
     #[arg(short, long)]
     pub out: Option<PathBuf>,
-    /// Worker threads (default: all cores).
+    /// Worker threads of each run; 0 uses all cores.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
 }

@@ -8,7 +8,8 @@ use super::exit::CliError;
 /// Arguments of `talus report`.
 #[derive(clap::Args)]
 pub struct ReportArgs {
-    /// The run directory.
+    /// The run directory, as `talus run` wrote it: summary.json, scenario.resolved.toml, the
+    /// CSV files and the snapshots.
     pub run_dir: PathBuf,
 }
 

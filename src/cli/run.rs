@@ -18,13 +18,14 @@ use super::exit::CliError;
 pub struct RunArgs {
     /// The scenario file (TOML).
     pub scenario: PathBuf,
-    /// Run directory. Default: runs/<scenario name>.
+    /// Run directory (created if missing). Default: runs/<scenario file name without its
+    /// extension>.
     #[arg(short, long)]
     pub out: Option<PathBuf>,
-    /// Worker threads (default: all cores).
+    /// Worker threads; 0 uses all cores.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// No progress bar, no start-up report.
+    /// No start-up report, progress bar or closing summary; errors are still printed.
     #[arg(short, long)]
     pub quiet: bool,
     /// Do not draw the plots and the HTML report at the end (`talus report` makes them

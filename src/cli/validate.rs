@@ -48,10 +48,12 @@ pub struct ValidateArgs {
     /// Report directory. Default: validation/quick or validation/full.
     #[arg(short, long)]
     pub out: Option<PathBuf>,
-    /// Worker threads (default: all cores).
+    /// Worker threads in all, shared by the `--jobs`; 0 uses all cores.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// Only this case of the set (repeat for several), e.g. `flume_weirs`.
+    /// Only this case of the set (repeat for several), e.g. `flume_weirs`. The quick set:
+    /// bagnold, paper_film, dam_break, stream_on_wall; the full set adds flume_slopes,
+    /// flume_weirs and flume_options.
     #[arg(long = "case")]
     pub cases: Vec<String>,
     /// Runs of one case at once, sharing the threads (a sweep of small scenes goes
