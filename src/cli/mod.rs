@@ -1,0 +1,44 @@
+//! The subcommands of `talus`, one module each: its arguments (a clap `Args` struct) and the
+//! function that carries it out; [`exit`] turns that function's result into the exit code.
+
+pub mod bench;
+pub mod converge;
+pub mod exit;
+pub mod profile;
+pub mod report;
+pub mod run;
+pub mod validate;
+
+use std::path::{Path, PathBuf};
+
+/// `runs/<stem of the scenario file><suffix>`, the default output directory of `talus run`
+/// and `talus converge` (`runs/run<suffix>` for a path without a file name).
+pub fn default_run_dir(scenario: &Path, suffix: &str) -> PathBuf {
+    let stem = scenario
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "run".into());
+    PathBuf::from("runs").join(format!("{stem}{suffix}"))
+}
+
+/// A clap value parser: a positive, finite number (NaN, infinities, zero and negatives are
+/// rejected).
+pub fn positive(value: &str) -> Result<f64, String> {
+    let v: f64 = value
+        .parse()
+        .map_err(|e: std::num::ParseFloatError| e.to_string())?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err("expected a positive, finite number".into())
+    }
+}
+
+/// A clap value parser: a count of at least 1 (of steps, batches, particles, spacings).
+pub fn at_least_one(value: &str) -> Result<usize, String> {
+    match value.parse::<usize>() {
+        Ok(0) => Err("expected at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(e.to_string()),
+    }
+}
