@@ -56,7 +56,8 @@ impl Validator {
         let mut md = String::new();
         let _ = writeln!(
             md,
-            "# talus validation report\n\nMade by `{command}`. Every run's scenario and outputs are under `runs/`; the plots under `plots/`; every check in `validation.csv`.\n",
+            "# talus validation report\n\nMade by talus {} with `{command}`. Every run's scenario and outputs are under `runs/`; the plots under `plots/`; every check in `validation.csv`.\n",
+            env!("CARGO_PKG_VERSION"),
         );
         let _ = writeln!(
             md,
