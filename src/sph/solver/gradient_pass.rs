@@ -1,0 +1,190 @@
+//! Stage 2b, [`Stage::VelocityGradient`](super::Stage::VelocityGradient): pressure from the
+//! equation of state, then pass 1 over the neighbours: dρ/dt (Eq. 5) and, unless the material
+//! is inviscid, the velocity gradient → ε̇ → ζ (rheology) → deviatoric stress τ (Eq. 10).
+
+use rayon::prelude::*;
+
+use super::{MIN_CHUNK, Rates, Solver};
+use crate::math::{Real, Vec2};
+use crate::sph::rheology::{LocalState, Rheology};
+
+/// Per-particle stress state from pass 1.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stress {
+    /// Apparent viscosity ζ (Pa·s).
+    pub zeta: Real,
+    /// Shear rate |ε̇₁ − ε̇₂| (1/s).
+    pub shear_rate: Real,
+    /// Deviatoric stress τxx = −τzz (Pa).
+    pub tau_xx: Real,
+    /// Deviatoric stress τxz (Pa).
+    pub tau_xz: Real,
+}
+
+/// What pass 1 finds besides its per-particle output.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct PassOne {
+    /// Largest ζ/ρ (m²/s), for the viscous step limit.
+    pub(super) max_nu: Real,
+    /// Particles whose ζ reached the viscosity cap ρ ν_cap.
+    pub(super) capped: u64,
+}
+
+/// A velocity gradient (∂ux/∂x, ∂ux/∂z, ∂uz/∂x, ∂uz/∂z), or the correction matrix gathered with
+/// it, in the same order.
+type Gradient = (Real, Real, Real, Real);
+
+impl Solver {
+    /// P from ρ (the equation of state); returns the largest particle speed (m/s), found in
+    /// the same pass.
+    pub(super) fn update_pressure(&mut self) -> Real {
+        let n = self.particles.len();
+        let eos = self.eos;
+        self.pressure.resize(n, 0.0);
+        self.pressure
+            .par_iter_mut()
+            .with_min_len(MIN_CHUNK)
+            .zip(self.particles.rho.par_iter())
+            .zip(self.particles.u.par_iter())
+            .map(|((p, &rho), u)| {
+                *p = eos.pressure(rho);
+                u.norm_squared()
+            })
+            .reduce(|| 0.0, Real::max)
+            .sqrt()
+    }
+
+    /// Pass 1: dρ/dt (Eq. 5, walls included, from the contacts found just before), neighbour
+    /// counts and, unless the material is inviscid, ε̇ → ζ → τ; returns the largest ζ/ρ and
+    /// the count of capped viscosities, found in the same pass.
+    pub(super) fn pass_density_and_stress(&mut self) -> PassOne {
+        if self.rheology.is_inviscid() {
+            self.pass_density_and_stress_impl::<false>()
+        } else {
+            self.pass_density_and_stress_impl::<true>()
+        }
+    }
+
+    /// [`Solver::pass_density_and_stress`] for a viscous (`VISCOUS`) or an inviscid material.
+    fn pass_density_and_stress_impl<const VISCOUS: bool>(&mut self) -> PassOne {
+        let n = self.particles.len();
+        self.stress.resize(n, Stress::default());
+        self.rates.resize(n, Rates::default());
+        let (cells, particles, pressure) = (&self.cells, &self.particles, &self.pressure);
+        let grad_table = &self.grad_table;
+        let (wall_model, contacts) = (&self.wall_model, &self.wall_contacts);
+        let rheology = self.rheology.as_ref();
+        let correct = self.numerics.gradient_correction;
+        let nu_cap = self.nu_cap;
+        let (max_nu, capped) = self
+            .stress
+            .par_iter_mut()
+            .with_min_len(MIN_CHUNK)
+            .zip(self.rates.par_iter_mut())
+            .enumerate()
+            .map(|(i, (stress, rates))| {
+                let (ui, rhoi) = (particles.u[i], particles.rho[i]);
+                let mut drho = 0.0;
+                let mut count = 0u32;
+                // (∇u)ₐ = Σᵦ (mᵦ/ρᵦ)(uᵦ − uₐ) ⊗ ∇ₐWₐᵦ
+                let (mut gxx, mut gxz, mut gzx, mut gzz) = (0.0, 0.0, 0.0, 0.0);
+                let (mut mxx, mut mxz, mut mzx, mut mzz) = (0.0, 0.0, 0.0, 0.0);
+                cells.for_each_listed(i, &particles.x, |j, r, r2| {
+                    count += 1;
+                    let gw = r * grad_table.factor(r2);
+                    let mj = particles.m[j];
+                    let uji = particles.u[j] - ui;
+                    // Eq. 5: dρₐ/dt = Σᵦ mᵦ (uₐ − uᵦ)·∇ₐWₐᵦ
+                    drho -= mj * uji.dot(&gw);
+                    if VISCOUS {
+                        let vj = mj / particles.rho[j];
+                        let du = uji * vj;
+                        gxx += du.x * gw.x;
+                        gxz += du.x * gw.y;
+                        gzx += du.y * gw.x;
+                        gzz += du.y * gw.y;
+                        if correct {
+                            // xᵦ − xₐ = −r
+                            mxx -= vj * r.x * gw.x;
+                            mxz -= vj * r.x * gw.y;
+                            mzx -= vj * r.y * gw.x;
+                            mzz -= vj * r.y * gw.y;
+                        }
+                    }
+                });
+                drho += wall_model.density_rate(contacts.get(i), ui, rhoi);
+                *rates = Rates {
+                    drho,
+                    neighbours: count,
+                    ..Rates::default()
+                };
+                if VISCOUS {
+                    let mut g = (gxx, gxz, gzx, gzz);
+                    if correct {
+                        g = corrected_gradient(g, (mxx, mxz, mzx, mzz));
+                    }
+                    *stress = stress_from_gradient(g, rheology, pressure[i], ui, rhoi, nu_cap);
+                }
+                // The time-step limit's ν and the capped count (zero for an inviscid material).
+                let nu = stress.zeta / rhoi;
+                (
+                    nu,
+                    u64::from(nu_cap.is_finite() && stress.zeta >= rhoi * nu_cap),
+                )
+            })
+            .reduce(|| (0.0, 0), |a, b| (a.0.max(b.0), a.1 + b.1));
+        PassOne { max_nu, capped }
+    }
+}
+
+/// Bonet & Lok (1999): ∇u = G M⁻¹, with G the gathered gradient and M the gathered
+/// Σᵦ Vᵦ (xᵦ − xₐ) ⊗ ∇ₐWₐᵦ; G is kept where M is near-singular (det M ≤ 0.25).
+#[inline(always)]
+fn corrected_gradient(g: Gradient, m: Gradient) -> Gradient {
+    let (gxx, gxz, gzx, gzz) = g;
+    let (mxx, mxz, mzx, mzz) = m;
+    let det = mxx * mzz - mxz * mzx;
+    if det > 0.25 {
+        let (ixx, ixz, izx, izz) = (mzz / det, -mxz / det, -mzx / det, mxx / det);
+        (
+            gxx * ixx + gxz * izx,
+            gxx * ixz + gxz * izz,
+            gzx * ixx + gzz * izx,
+            gzx * ixz + gzz * izz,
+        )
+    } else {
+        g
+    }
+}
+
+/// ε̇ → ζ → τ of a particle with velocity gradient `g`, pressure `pressure`, velocity `ui` and
+/// density `rhoi`, with ζ capped at ρ ν_cap.
+#[inline(always)]
+fn stress_from_gradient(
+    g: Gradient,
+    rheology: &dyn Rheology,
+    pressure: Real,
+    ui: Vec2,
+    rhoi: Real,
+    nu_cap: Real,
+) -> Stress {
+    let (gxx, gxz, gzx, gzz) = g;
+    // ε̇ = ½(∇u + ∇uᵀ); |ε̇₁ − ε̇₂| = √((ε̇xx − ε̇zz)² + 4 ε̇xz²)
+    let exz = 0.5 * (gxz + gzx);
+    let shear_rate = ((gxx - gzz).powi(2) + 4.0 * exz * exz).sqrt();
+    let zeta = rheology
+        .apparent_viscosity(&LocalState {
+            pressure,
+            shear_rate,
+            speed: ui.norm(),
+            density: rhoi,
+        })
+        .min(rhoi * nu_cap);
+    // τ = 2ζ(ε̇ − ½ tr(ε̇) I): τxx = ζ (ε̇xx − ε̇zz), τxz = 2ζ ε̇xz
+    Stress {
+        zeta,
+        shear_rate,
+        tau_xx: zeta * (gxx - gzz),
+        tau_xz: 2.0 * zeta * exz,
+    }
+}
