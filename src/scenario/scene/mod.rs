@@ -1,0 +1,187 @@
+//! From a scenario to a ready solver: profile → walls → particles.
+//!
+//! [`Scene::build`] runs the steps in that order, each in a file of its own: `terrain` (the
+//! profile, the release polygons' chainages, the part kept), `walls` (structures and end
+//! walls), `particles` (the release blocks), `inflow` (the inlet), `probes` (each structure's
+//! probe) and `solver` (the domain and the solver with its settings).
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use super::ScenarioError;
+use super::schema::Scenario;
+use crate::math::Real;
+use crate::sph::eos::LinearEos;
+use crate::sph::solver::Solver;
+use crate::sph::timestep::TimeStepLimits;
+use crate::terrain::TerrainError;
+use crate::terrain::profile::Profile;
+use crate::terrain::walls::Walls;
+use walls::Footprint;
+
+mod inflow;
+mod particles;
+mod probes;
+mod solver;
+mod terrain;
+mod walls;
+
+pub use inflow::InflowDerived;
+pub use terrain::{DemProfile, TerrainCut};
+pub use walls::{DOWNSTREAM_END_WALL, UPSTREAM_END_WALL};
+
+/// Derived numbers shown at the start of a run and kept in its summary.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DerivedNumerics {
+    /// Smoothing length h (m).
+    pub h_m: Real,
+    /// Kernel support 2h (m).
+    pub support_m: Real,
+    /// Mass of a particle, ρ₀ Δx² (kg per m of width).
+    pub particle_mass_kg_per_m: Real,
+    /// Number of particles at the start.
+    pub particles: usize,
+    /// Time-step limits at the start (s): acoustic at rest, force under gravity, viscous at the
+    /// rheology's largest viscosity.
+    pub initial_time_step_limits_s: TimeStepLimits,
+    /// Wall segments after clipping.
+    pub wall_segments: usize,
+    /// How the profile was made from a DEM and a path, when it was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dem_profile: Option<DemProfile>,
+    /// The inlet, when an inflow feeds the scene.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inflow: Option<InflowDerived>,
+    /// The profile's cut, when `terrain.keep` keeps only part of it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub terrain_cut: Option<TerrainCut>,
+}
+
+/// A scene ready to run.
+#[derive(Debug)]
+pub struct Scene {
+    /// The scenario with every default filled in.
+    pub scenario: Scenario,
+    /// Where the scenario came from.
+    pub source: PathBuf,
+    /// The solver, at t = 0.
+    pub solver: Solver,
+    /// Derived numerics.
+    pub derived: DerivedNumerics,
+    /// Highest point of the release (s, z) (m): the origin of the travel angle.
+    pub release_top: (Real, Real),
+}
+
+impl Scene {
+    /// Builds the scene of a validated scenario. `source` names it in messages.
+    pub fn build(mut scenario: Scenario, source: &Path) -> Result<Self, ScenarioError> {
+        let src = Source(source);
+        // Scenario → terrain.
+        let terrain = terrain::Terrain::build(&mut scenario, src)?;
+        let profile = &terrain.profile;
+        let numerics = scenario.numerics.clone();
+        let (dx, h) = (numerics.dx, numerics.h());
+        let support = 2.0 * h;
+        // The elevation range, raised by every wall, particle and inlet placed.
+        let z_lo = profile.z.iter().copied().fold(Real::INFINITY, Real::min);
+        let mut z_hi = profile
+            .z
+            .iter()
+            .copied()
+            .fold(Real::NEG_INFINITY, Real::max);
+        // → walls.
+        let (walls, footprints) = walls::build(&mut scenario, profile, support, &mut z_hi, src)?;
+        // → particles: the release blocks and the inlet, then the probes upstream of the
+        // structures, clear of the inlet.
+        let rho0 = scenario.material.density;
+        let site = Site {
+            profile,
+            walls: &walls,
+            footprints: &footprints,
+            range: terrain.particle_range(),
+            dx,
+            support,
+            eos: LinearEos {
+                rho0,
+                c: numerics.sound_speed,
+                tension: numerics.tension,
+            },
+        };
+        let particles = site.release_blocks(&scenario, numerics.gravity, &mut z_hi, src)?;
+        let inflow = site.inflow(&mut scenario, numerics.gravity, &mut z_hi, src)?;
+        let probe_floor = probes::floor(site.range.0, inflow.as_ref(), support);
+        probes::place(&mut scenario, probe_floor, src)?;
+        let release_top = particles::release_top(&particles, inflow.as_ref());
+        // → solver.
+        let domain = solver::domain(site.range, z_lo, z_hi, support, h);
+        let wall_segments = walls.segments.len();
+        let (solver, inflow) = solver::build(
+            &mut scenario,
+            terrain.period,
+            numerics,
+            walls,
+            domain,
+            particles,
+            inflow,
+        );
+        let derived = DerivedNumerics {
+            h_m: h,
+            support_m: support,
+            particle_mass_kg_per_m: rho0 * dx * dx,
+            particles: solver.particles().len(),
+            initial_time_step_limits_s: solver.initial_limits(),
+            wall_segments,
+            dem_profile: terrain.dem_profile,
+            inflow,
+            terrain_cut: terrain.cut,
+        };
+        Ok(Self {
+            scenario,
+            source: source.to_path_buf(),
+            solver,
+            derived,
+            release_top,
+        })
+    }
+}
+
+/// What the particles and the inlet are placed on.
+struct Site<'a> {
+    /// The profile, as kept.
+    profile: &'a Profile,
+    /// The walls.
+    walls: &'a Walls,
+    /// The structures' footprints.
+    footprints: &'a [Footprint],
+    /// The chainage range the particles start in (m).
+    range: (Real, Real),
+    /// Particle spacing (m).
+    dx: Real,
+    /// Kernel support 2h (m).
+    support: Real,
+    /// The equation of state.
+    eos: LinearEos,
+}
+
+/// The file a scenario came from, to name it in the errors its build finds.
+#[derive(Clone, Copy)]
+struct Source<'a>(&'a Path);
+
+impl Source<'_> {
+    /// A value out of range or inconsistent.
+    fn invalid(self, message: String) -> ScenarioError {
+        ScenarioError::Invalid {
+            path: self.0.to_path_buf(),
+            message,
+        }
+    }
+
+    /// The terrain could not be built.
+    fn terrain(self, cause: TerrainError) -> ScenarioError {
+        ScenarioError::Terrain {
+            path: self.0.to_path_buf(),
+            cause,
+        }
+    }
+}

@@ -1,0 +1,219 @@
+//! The profile a scene stands on: from points (or a periodic strip), a CSV, or a DEM and a
+//! path; the release polygons' chainages on that path; and the part `terrain.keep` keeps.
+
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::Source;
+use crate::math::Real;
+use crate::scenario::ScenarioError;
+use crate::scenario::schema::{Release, Scenario, TerrainConfig};
+use crate::terrain::extract::Sample;
+use crate::terrain::profile::Profile;
+
+/// The part of the profile kept by `terrain.keep`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TerrainCut {
+    /// Chainage range of the whole profile (m).
+    pub profile_m: [Real; 2],
+    /// Chainage range kept (m).
+    pub kept_m: [Real; 2],
+}
+
+impl TerrainCut {
+    /// Whether the upstream end was cut (the kept start lies below the profile's start).
+    pub fn cuts_upstream(&self) -> bool {
+        self.kept_m[0] > self.profile_m[0]
+    }
+
+    /// Whether the downstream end was cut.
+    pub fn cuts_downstream(&self) -> bool {
+        self.kept_m[1] < self.profile_m[1]
+    }
+}
+
+/// A profile made from a DEM and a path.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DemProfile {
+    /// The DEM file.
+    pub dem: String,
+    /// The path file.
+    pub path: String,
+    /// Whether the path was flipped to run downhill.
+    pub path_reversed: bool,
+    /// Sampling spacing (m).
+    pub spacing_m: Real,
+    /// Samples taken.
+    pub samples: usize,
+    /// Segments after simplification.
+    pub segments: usize,
+    /// Simplification tolerance (m).
+    pub simplify_tolerance_m: Real,
+    /// Largest elevation difference the simplification made at a sample (m).
+    pub simplify_max_error_m: Real,
+}
+
+/// The terrain of a scene, with what the summary tells of how it was made.
+pub(super) struct Terrain {
+    /// The profile, cut to `terrain.keep`.
+    pub(super) profile: Profile,
+    /// A periodic strip: its start x₀ (m), length L (m) and bed elevation (m).
+    pub(super) period: Option<(Real, Real, Real)>,
+    /// How the profile was made from a DEM and a path, when it was.
+    pub(super) dem_profile: Option<DemProfile>,
+    /// The cut, when `terrain.keep` keeps only part of the profile.
+    pub(super) cut: Option<TerrainCut>,
+}
+
+impl Terrain {
+    /// The terrain of `scenario`, whose release polygons it turns into chainages.
+    pub(super) fn build(scenario: &mut Scenario, src: Source) -> Result<Self, ScenarioError> {
+        let t = &scenario.terrain;
+        // A periodic strip's walls run a kernel support and more beyond both ends, so that a
+        // particle near an end sees the bed it would see in the middle.
+        let period = match (&scenario.periodic, &t.points) {
+            (Some(_), Some(p)) => Some((p[0][0], p[1][0] - p[0][0], p[0][1])),
+            _ => None,
+        };
+        let mut dem_profile = None;
+        let mut path_samples: Vec<Sample> = Vec::new();
+        let profile = if let Some((x0, length, z)) = period {
+            periodic_strip(&scenario.numerics, x0, length, z, src)?
+        } else if let Some(points) = &t.points {
+            let pts: Vec<(Real, Real)> = points.iter().map(|p| (p[0], p[1])).collect();
+            Profile::new(&pts, "terrain.points").map_err(|e| src.terrain(e))?
+        } else if let Some(csv) = &t.csv {
+            Profile::from_csv(csv).map_err(|e| src.terrain(e))?
+        } else if let (Some(dem), Some(path)) = (&t.dem, &t.path) {
+            let (profile, dem, samples) = from_dem(dem, path, t, scenario.numerics.dx, src)?;
+            dem_profile = Some(dem);
+            path_samples = samples;
+            profile
+        } else {
+            return Err(src.invalid("terrain: no profile given".into()));
+        };
+        release_polygons(&mut scenario.releases, &path_samples, src)?;
+        let (profile, cut) = keep(profile, scenario.terrain.keep, src)?;
+        Ok(Self {
+            profile,
+            period,
+            dem_profile,
+            cut,
+        })
+    }
+
+    /// The chainage range the particles start in and the domain spans: the periodic strip's,
+    /// or the (kept) profile's.
+    pub(super) fn particle_range(&self) -> (Real, Real) {
+        match self.period {
+            Some((x0, length, _)) => (x0, x0 + length),
+            None => self.profile.s_range(),
+        }
+    }
+}
+
+/// The flat bed of a periodic strip from `x0`, `length` long at elevation `z`, padded by
+/// three kernel supports at both ends.
+fn periodic_strip(
+    numerics: &crate::sph::Numerics,
+    x0: Real,
+    length: Real,
+    z: Real,
+    src: Source,
+) -> Result<Profile, ScenarioError> {
+    let pad = 3.0 * numerics.h() * 2.0;
+    let dx = numerics.dx;
+    let columns = length / dx;
+    if (columns - columns.round()).abs() > 1e-6 * columns || length < 3.0 * 2.0 * numerics.h() {
+        return Err(src.invalid(format!(
+            "periodic: the strip's length {length} m must be a whole number of particle spacings (numerics.dx = {dx} m) and at least three kernel supports"
+        )));
+    }
+    Profile::new(
+        &[(x0 - pad, z), (x0 + length + pad, z)],
+        "terrain.points (periodic strip)",
+    )
+    .map_err(|e| src.terrain(e))
+}
+
+/// The profile sampled from the DEM `dem` along the path `path` (with `terrain.spacing` and
+/// `terrain.simplify_tolerance` of `t`) and simplified, what the summary tells of it, and the
+/// path's samples, for the release polygons; a tenth of `dx` is the default tolerance.
+fn from_dem(
+    dem: &Path,
+    path: &Path,
+    t: &TerrainConfig,
+    dx: Real,
+    src: Source,
+) -> Result<(Profile, DemProfile, Vec<Sample>), ScenarioError> {
+    let terrain_err = |e| src.terrain(e);
+    let grid = crate::terrain::read_dem(dem).map_err(terrain_err)?;
+    let line = crate::terrain::path::read(path).map_err(terrain_err)?;
+    let ex = crate::terrain::extract::extract(&grid, &line, t.spacing).map_err(terrain_err)?;
+    let tolerance = t.simplify_tolerance.unwrap_or(0.1 * dx);
+    let simple = crate::terrain::extract::simplify(&ex.profile().map_err(terrain_err)?, tolerance)
+        .map_err(terrain_err)?;
+    let dem_profile = DemProfile {
+        dem: dem.display().to_string(),
+        path: path.display().to_string(),
+        path_reversed: ex.reversed,
+        spacing_m: ex.spacing,
+        samples: ex.samples.len(),
+        segments: simple.profile.segments(),
+        simplify_tolerance_m: tolerance,
+        simplify_max_error_m: simple.max_elevation_error,
+    };
+    Ok((simple.profile, dem_profile, ex.samples))
+}
+
+/// Each release given by a polygon gets the chainages where the path crosses it; a chainage
+/// also given by hand must agree within a sample spacing.
+fn release_polygons(
+    releases: &mut [Release],
+    path_samples: &[Sample],
+    src: Source,
+) -> Result<(), ScenarioError> {
+    for (k, r) in releases.iter_mut().enumerate() {
+        if let Some(file) = &r.polygon {
+            let (a, b) = crate::terrain::release_area::s_range(file, path_samples)
+                .map_err(|e| src.terrain(e))?;
+            let key = format!("release[{}]", k + 1);
+            let spacing = path_samples.get(1).map_or(0.0, |p| p.s - path_samples[0].s);
+            for (name, given, derived) in [("s_start", r.s_start, a), ("s_end", r.s_end, b)] {
+                if given.is_finite() && (given - derived).abs() > spacing {
+                    return Err(src.invalid(format!(
+                        "{key}.{name} = {given} m disagrees with the release polygon, which gives {derived} m"
+                    )));
+                }
+            }
+            r.s_start = a;
+            r.s_end = b;
+        }
+    }
+    Ok(())
+}
+
+/// The part of `profile` that `terrain.keep` = `keep` keeps, and the cut.
+fn keep(
+    profile: Profile,
+    keep: Option<[Real; 2]>,
+    src: Source,
+) -> Result<(Profile, Option<TerrainCut>), ScenarioError> {
+    let (whole_s0, whole_s1) = profile.s_range();
+    match keep {
+        Some([from, to]) => {
+            if from < whole_s0 || to > whole_s1 {
+                return Err(src.invalid(format!(
+                    "terrain.keep = [{from}, {to}] m must lie within the profile's chainage, {whole_s0} m to {whole_s1} m"
+                )));
+            }
+            let cut = TerrainCut {
+                profile_m: [whole_s0, whole_s1],
+                kept_m: [from, to],
+            };
+            Ok((profile.clipped(from, to), Some(cut)))
+        }
+        None => Ok((profile, None)),
+    }
+}
