@@ -1,19 +1,26 @@
-//! Output files, one module per format. Each file states what its columns or fields mean.
+//! Output files, one module per file. Each file states what its columns or fields mean, and
+//! each module holds those definitions.
 //!
 //! - [`timeseries`] writes `timeseries.csv`.
 //! - [`structures`] writes `structures.csv`.
+//! - [`face_pressure`] writes `face_pressure.csv`.
+//! - [`probes`] writes `probes.csv`.
+//! - [`dead_zones`] writes `dead_zones.csv`.
+//! - [`velocity_profiles`] writes `velocity_profiles.csv`.
 //! - [`summary`] writes `summary.json`.
 //! - [`vtk`] writes particle snapshots `snapshots/particles_NNNNN.vtp` and the `particles.pvd`
 //!   collection that ParaView opens.
 //! - [`envelopes`] writes `envelopes.csv`.
 //! - [`profile`] writes `talus profile`'s CSV and SVG.
-//! - [`table`] writes the row-by-row CSV tables `probes.csv`, `dead_zones.csv` and
-//!   `velocity_profiles.csv`.
+//! - [`table`] writes a CSV table row by row, as the four tables above it use.
 //! - [`report`] draws the plots (SVG and PNG) and writes `report.html` from a run directory.
 //! - [`resolved`] writes `scenario.resolved.toml`, the scenario with every default filled in.
 
+pub mod dead_zones;
 pub mod envelopes;
+pub mod face_pressure;
 pub mod plot;
+pub mod probes;
 pub mod profile;
 pub mod report;
 pub mod resolved;
@@ -21,6 +28,7 @@ pub mod structures;
 pub mod summary;
 pub mod table;
 pub mod timeseries;
+pub mod velocity_profiles;
 pub mod vtk;
 
 use std::path::PathBuf;
@@ -29,6 +37,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 #[error("cannot write {path}: {cause}")]
 pub struct OutputError {
+    /// The file.
     pub path: PathBuf,
     /// What went wrong (not named `source`: the message carries it, and a source would print
     /// it again in `{:#}` chains).

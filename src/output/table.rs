@@ -52,3 +52,45 @@ impl TableWriter {
         self.out.write(&row)
     }
 }
+
+/// The columns of a table with one group per structure: `t_s`, then for each structure k (1,
+/// 2, …) a `w{k}_{suffix}` column per `(suffix, definition)` of `group`.
+pub(crate) fn per_structure_columns(
+    structures: usize,
+    group: &[(&str, &str)],
+) -> Vec<(String, String)> {
+    let mut columns = vec![("t_s".to_string(), "simulated time (s)".to_string())];
+    for w in 1..=structures {
+        columns.extend(
+            group
+                .iter()
+                .map(|(suffix, what)| (format!("w{w}_{suffix}"), what.to_string())),
+        );
+    }
+    columns
+}
+
+/// The cells of a row of such a table: `t`, then each structure's values.
+pub(crate) fn per_structure_row<const N: usize>(
+    t: crate::math::Real,
+    values: impl IntoIterator<Item = [crate::math::Real; N]>,
+) -> Vec<String> {
+    let mut cells = vec![t.to_string()];
+    for v in values {
+        cells.extend(v.map(|x| x.to_string()));
+    }
+    cells
+}
+
+/// A name as a cell: its commas, which would split the row, become semicolons.
+pub(crate) fn name_cell(name: &str) -> String {
+    name.replace(',', ";")
+}
+
+/// Column definitions as [`TableWriter::create`] takes them.
+pub(crate) fn owned(columns: &[(&str, &str)]) -> Vec<(String, String)> {
+    columns
+        .iter()
+        .map(|(name, what)| (name.to_string(), what.to_string()))
+        .collect()
+}

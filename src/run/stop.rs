@@ -1,0 +1,164 @@
+//! When a run stops: the conditions of the scenario's `[end]`, the solver's guards and an empty
+//! domain, asked at the start and at each output time once that time's rows are written.
+
+use std::fmt;
+
+use crate::math::Real;
+use crate::measure::FlowRecord;
+use crate::scenario::schema::EndCondition;
+use crate::sph::{Solver, SolverError};
+
+/// Why a run stopped. Its text is `summary.json`'s `stop_reason`.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) enum StopReason {
+    /// No particle is left in the domain.
+    Emptied,
+    /// The simulated time reached `end.time` (s).
+    EndTime(Real),
+    /// A guard of the solver stopped the last interval: its diagnosis.
+    Guard(String),
+    /// The kinetic energy and the mass in the domain changed by less than the tolerance over
+    /// the window (relative changes; window and time in s).
+    Steady {
+        window: Real,
+        kinetic_energy_change: Real,
+        mass_change: Real,
+        tolerance: Real,
+        time: Real,
+    },
+    /// Every particle was slower than `speed` (m/s) at `time` (s).
+    Rest { speed: Real, time: Real },
+}
+
+impl fmt::Display for StopReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Emptied => write!(f, "all material left the domain"),
+            Self::EndTime(t_end) => write!(f, "end time {t_end} s reached"),
+            Self::Guard(e) => write!(f, "stopped by a guard: {e}"),
+            Self::Steady {
+                window,
+                kinetic_energy_change,
+                mass_change,
+                tolerance,
+                time,
+            } => write!(
+                f,
+                "steady state: over the last {window} s (end.steady_window) the kinetic energy changed by {:.3} % and the mass in the domain by {:.3} %, both below end.steady_tolerance = {} %, at t = {time} s",
+                100.0 * kinetic_energy_change,
+                100.0 * mass_change,
+                100.0 * tolerance,
+            ),
+            Self::Rest { speed, time } => write!(
+                f,
+                "flow at rest: every particle slower than end.rest_speed = {speed} m/s at t = {time} s"
+            ),
+        }
+    }
+}
+
+/// An output time reached after an interval of steps.
+pub(super) struct Output<'a> {
+    /// The records so far, this time's last.
+    pub records: &'a [FlowRecord],
+    /// The solver's diagnosis when a guard ended the interval early.
+    pub failure: Option<&'a SolverError>,
+}
+
+/// The stop conditions of a run.
+pub(super) struct Stop {
+    end: EndCondition,
+}
+
+impl Stop {
+    /// The conditions of the scenario's `[end]`.
+    pub fn new(end: &EndCondition) -> Self {
+        Self { end: end.clone() }
+    }
+
+    /// Why the run stops now, if it does. `output` is `None` at the start, which is never a
+    /// guard's stop, steady or at rest; an output time is checked in the order guard, steady,
+    /// rest, then empty domain and end time.
+    pub fn check(&self, solver: &Solver, output: Option<Output>) -> Option<StopReason> {
+        if let Some(out) = output {
+            if let Some(e) = out.failure {
+                return Some(StopReason::Guard(e.to_string()));
+            }
+            if let Some(last) = out.records.last() {
+                let reason = self.steady(last, out.records).or_else(|| self.rest(last));
+                if reason.is_some() {
+                    return reason;
+                }
+            }
+        }
+        if solver.particles().is_empty() {
+            return Some(StopReason::Emptied);
+        }
+        let t_end = self.end.time;
+        (solver.time() >= t_end * (1.0 - 1e-12)).then_some(StopReason::EndTime(t_end))
+    }
+
+    /// Steady: compared with the last record at least a window before `r`.
+    fn steady(&self, r: &FlowRecord, records: &[FlowRecord]) -> Option<StopReason> {
+        let w = self.end.steady_window?;
+        if r.time < self.end.min_time || r.time < w {
+            return None;
+        }
+        let before = records.iter().rev().find(|p| p.time <= r.time - w + 1e-9)?;
+        let tol = self.end.steady_tolerance;
+        let change = |a: Real, b: Real| (a - b).abs() / a.abs().max(b.abs()).max(1e-300);
+        let (dke, dm) = (
+            change(r.kinetic_energy, before.kinetic_energy),
+            change(r.mass, before.mass),
+        );
+        (dke < tol && dm < tol && r.kinetic_energy > 0.0).then_some(StopReason::Steady {
+            window: w,
+            kinetic_energy_change: dke,
+            mass_change: dm,
+            tolerance: tol,
+            time: r.time,
+        })
+    }
+
+    /// At rest: every particle slower than `end.rest_speed` at `r`.
+    fn rest(&self, r: &FlowRecord) -> Option<StopReason> {
+        let v = self.end.rest_speed?;
+        (r.time >= self.end.min_time && r.max_speed < v).then_some(StopReason::Rest {
+            speed: v,
+            time: r.time,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::StopReason;
+
+    #[test]
+    fn reasons_read_as_summary_json_says_them() {
+        assert_eq!(StopReason::EndTime(4.0).to_string(), "end time 4 s reached");
+        assert_eq!(
+            StopReason::Rest {
+                speed: 0.05,
+                time: 2.5
+            }
+            .to_string(),
+            "flow at rest: every particle slower than end.rest_speed = 0.05 m/s at t = 2.5 s"
+        );
+        assert_eq!(
+            StopReason::Steady {
+                window: 0.5,
+                kinetic_energy_change: 0.001234,
+                mass_change: 0.0,
+                tolerance: 0.01,
+                time: 3.0
+            }
+            .to_string(),
+            "steady state: over the last 0.5 s (end.steady_window) the kinetic energy changed by 0.123 % and the mass in the domain by 0.000 %, both below end.steady_tolerance = 1 %, at t = 3 s"
+        );
+        assert_eq!(
+            StopReason::Emptied.to_string(),
+            "all material left the domain"
+        );
+    }
+}

@@ -1,0 +1,133 @@
+//! `summary.json`'s numbers, from the solver and the measurements at the end of a run.
+
+use std::path::Path;
+
+use super::observers::Observers;
+use super::stop::StopReason;
+use crate::math::Real;
+use crate::measure::cut::{CutInfluence, CutRun, cut_influence};
+use crate::output::summary::{Guards, MassBalance, ParticleCounts, RunInfo, Summary};
+use crate::scenario::Scenario;
+use crate::scenario::scene::DerivedNumerics;
+use crate::sph::{Solver, SolverError};
+
+/// A finished (or stopped) run, as the summary reads it.
+pub(super) struct Ending<'a> {
+    pub scenario: &'a Scenario,
+    pub source: &'a Path,
+    pub solver: &'a Solver,
+    pub derived: DerivedNumerics,
+    /// Highest point of the release (s, z) (m).
+    pub release_top: (Real, Real),
+    pub stop_reason: StopReason,
+    pub failure: Option<&'a SolverError>,
+    /// Released mass (kg/m).
+    pub initial_mass: Real,
+    pub observers: &'a Observers,
+    pub run: RunInfo,
+}
+
+/// The summary of a run.
+pub(super) fn summary(end: Ending) -> Summary {
+    let Ending {
+        scenario, solver, ..
+    } = end;
+    let last = end.observers.records.last().copied().unwrap_or_default();
+    let tracker = &end.observers.tracker;
+    Summary {
+        talus_version: env!("CARGO_PKG_VERSION").into(),
+        scenario: end.source.display().to_string(),
+        title: scenario.title.clone(),
+        status: if end.failure.is_some() {
+            "failed"
+        } else {
+            "completed"
+        }
+        .into(),
+        stop_reason: end.stop_reason.to_string(),
+        error: end.failure.map(|e| e.to_string()),
+        steps: solver.steps(),
+        end_time_s: solver.time(),
+        particles: particle_counts(solver),
+        mass_balance: mass_balance(solver, end.initial_mass),
+        runout: tracker.result(solver.walls().profile(), end.release_top),
+        max_speed_m_s: tracker.max_speed,
+        max_speed_time_s: tracker.max_speed_time,
+        structures: end.observers.structures.summaries(),
+        terrain_cut: terrain_cut(solver, &end.derived, end.observers),
+        guards: Guards {
+            wall_guard: last.wall_guard,
+            escaped: solver.counts().escaped,
+            viscosity_capped_particle_steps: solver.counts().viscosity_capped,
+            viscosity_cap_last_pa_s: Some(solver.viscosity_cap_last())
+                .filter(|nu| nu.is_finite())
+                .map(|nu| nu * scenario.material.density),
+        },
+        derived: end.derived,
+        run: end.run,
+    }
+}
+
+fn particle_counts(solver: &Solver) -> ParticleCounts {
+    let counts = solver.counts();
+    ParticleCounts {
+        initial: solver.initial_count(),
+        final_: solver.particles().len() as u64,
+        outflow_downstream: counts.outflow_downstream,
+        outflow_upstream: counts.outflow_upstream,
+        escaped: counts.escaped,
+    }
+}
+
+/// The mass balance against the released mass `initial` (kg/m).
+fn mass_balance(solver: &Solver, initial: Real) -> MassBalance {
+    let counts = solver.counts();
+    let in_domain = solver.particles().total_mass();
+    MassBalance {
+        initial_kg_per_m: initial,
+        injected_kg_per_m: counts.injected_mass,
+        in_domain_kg_per_m: in_domain,
+        outflow_kg_per_m: counts.outflow_mass,
+        escaped_kg_per_m: counts.escaped_mass,
+        relative_error: (in_domain + counts.outflow_mass + counts.escaped_mass
+            - initial
+            - counts.injected_mass)
+            / (initial + counts.injected_mass),
+    }
+}
+
+/// Whether `terrain.keep`'s cut influenced the run, when it cut the profile.
+fn terrain_cut(
+    solver: &Solver,
+    derived: &DerivedNumerics,
+    observers: &Observers,
+) -> Option<CutInfluence> {
+    let counts = solver.counts();
+    derived.terrain_cut.map(|cut| {
+        cut_influence(&CutRun {
+            cut,
+            support: derived.support_m,
+            inlet_end: derived.inflow.as_ref().map(|f| f.s_end_m),
+            outflow: (counts.outflow_upstream, counts.outflow_downstream),
+            loads: &observers.structures.load_history,
+            dead_zones: &observers.structures.dead_history,
+        })
+    })
+}
+
+/// The run's machine-dependent figures.
+pub(super) fn run_info(
+    wall_time: Real,
+    threads: usize,
+    particle_steps: u64,
+    peak: super::PeakMemory,
+) -> RunInfo {
+    RunInfo {
+        wall_time_s: wall_time,
+        threads,
+        particle_steps,
+        particle_steps_per_s: particle_steps as Real / wall_time.max(1e-9),
+        peak_solver_bytes: peak.bytes,
+        bytes_per_particle: peak.bytes as Real / peak.particles.max(1) as Real,
+    }
+}
