@@ -14,8 +14,9 @@ const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 /// Its family name, as the SVG names it.
 const FAMILY: &str = "DejaVu Sans";
 
-/// Width and height of every chart (px).
+/// Width of every chart (px).
 pub const WIDTH: u32 = 960;
+/// Height of every chart (px).
 pub const HEIGHT: u32 = 540;
 
 /// Colours of successive series (Okabe–Ito, readable by colour-blind readers).
@@ -71,8 +72,9 @@ impl Series {
 pub struct Chart {
     /// Title above the plot.
     pub title: String,
-    /// Axis labels, with units.
+    /// Label of the x axis, with its unit.
     pub x_label: String,
+    /// Label of the y axis, with its unit.
     pub y_label: String,
     /// The series.
     pub series: Vec<Series>,
@@ -101,8 +103,49 @@ impl Chart {
 
     /// The chart as SVG text (with `<text>` elements in the shipped font's family).
     pub fn to_svg(&self) -> String {
-        let (w, h) = (WIDTH as Real, HEIGHT as Real);
         let dots = self.series.iter().any(|s| s.style == Style::Dots);
+        let (f, xt, yt) = self.frame(dots);
+        let mut s = String::new();
+        let _ = write!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="{FAMILY}">"#
+        );
+        let (w, h) = (WIDTH as Real, HEIGHT as Real);
+        let _ = write!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
+        let _ = write!(
+            s,
+            r#"<text x="{}" y="30" font-size="20" text-anchor="middle">{}</text>"#,
+            f.left + 0.5 * f.pw,
+            esc(&self.title)
+        );
+        self.axes(&mut s, &f, &xt, &yt);
+        // Series, clipped to the plot area.
+        let _ = write!(
+            s,
+            r#"<clipPath id="plot"><rect x="{}" y="{}" width="{}" height="{}"/></clipPath><g clip-path="url(#plot)">"#,
+            f.left, f.top, f.pw, f.ph
+        );
+        let values: Vec<Real> = self
+            .series
+            .iter()
+            .filter(|s| s.style == Style::Dots)
+            .flat_map(|s| s.values.iter().copied())
+            .filter(|v| v.is_finite())
+            .collect();
+        let scale = range(&values);
+        let legend = self.draw_series(&mut s, &f, scale);
+        s.push_str("</g>");
+        draw_legend(&mut s, &f, &legend);
+        if dots {
+            self.colour_bar(&mut s, &f, scale);
+        }
+        s.push_str("</svg>\n");
+        s
+    }
+
+    /// The plot area and the data range it shows, with the ticks of each axis.
+    fn frame(&self, dots: bool) -> (Frame, Vec<Real>, Vec<Real>) {
+        let (w, h) = (WIDTH as Real, HEIGHT as Real);
         let (left, right, top, bottom) = (90.0, if dots { 150.0 } else { 30.0 }, 50.0, 70.0);
         let finite = |v: &Real| v.is_finite();
         let xs: Vec<Real> = self
@@ -132,23 +175,22 @@ impl Chart {
             (x0, x1) = (x0.min(xt[0]), x1.max(*xt.last().unwrap_or(&x1)));
             (y0, y1) = (y0.min(yt[0]), y1.max(*yt.last().unwrap_or(&y1)));
         }
-        let sx = |x: Real| left + (x - x0) / (x1 - x0) * pw;
-        let sy = |y: Real| top + ph - (y - y0) / (y1 - y0) * ph;
-        let mut s = String::new();
-        let _ = write!(
-            s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="{FAMILY}">"#
-        );
-        let _ = write!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-        let _ = write!(
-            s,
-            r#"<text x="{}" y="30" font-size="20" text-anchor="middle">{}</text>"#,
-            left + 0.5 * pw,
-            esc(&self.title)
-        );
-        // Grid and ticks.
-        for &t in xt.iter().filter(|t| **t >= x0 && **t <= x1) {
-            let x = sx(t);
+        let frame = Frame {
+            left,
+            top,
+            pw,
+            ph,
+            x: (x0, x1),
+            y: (y0, y1),
+        };
+        (frame, xt, yt)
+    }
+
+    /// Grid, ticks, the frame and the axis labels.
+    fn axes(&self, s: &mut String, f: &Frame, xt: &[Real], yt: &[Real]) {
+        let (left, top, pw, ph) = (f.left, f.top, f.pw, f.ph);
+        for &t in xt.iter().filter(|t| **t >= f.x.0 && **t <= f.x.1) {
+            let x = f.sx(t);
             let _ = write!(
                 s,
                 r##"<line x1="{x:.1}" y1="{top}" x2="{x:.1}" y2="{:.1}" stroke="#dddddd"/><text x="{x:.1}" y="{:.1}" font-size="14" text-anchor="middle">{}</text>"##,
@@ -157,8 +199,8 @@ impl Chart {
                 tick_label(t)
             );
         }
-        for &t in yt.iter().filter(|t| **t >= y0 && **t <= y1) {
-            let y = sy(t);
+        for &t in yt.iter().filter(|t| **t >= f.y.0 && **t <= f.y.1) {
+            let y = f.sy(t);
             let _ = write!(
                 s,
                 r##"<line x1="{left}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#dddddd"/><text x="{:.1}" y="{:.1}" font-size="14" text-anchor="end">{}</text>"##,
@@ -176,7 +218,7 @@ impl Chart {
             s,
             r#"<text x="{:.1}" y="{:.1}" font-size="16" text-anchor="middle">{}</text>"#,
             left + 0.5 * pw,
-            h - 20.0,
+            HEIGHT as Real - 20.0,
             esc(&self.x_label)
         );
         let _ = write!(
@@ -186,143 +228,75 @@ impl Chart {
             top + 0.5 * ph,
             esc(&self.y_label)
         );
-        // Series, clipped to the plot area.
-        let _ = write!(
-            s,
-            r#"<clipPath id="plot"><rect x="{left}" y="{top}" width="{pw}" height="{ph}"/></clipPath><g clip-path="url(#plot)">"#
-        );
-        let values: Vec<Real> = self
-            .series
-            .iter()
-            .filter(|s| s.style == Style::Dots)
-            .flat_map(|s| s.values.iter().copied())
-            .filter(finite)
-            .collect();
-        let (v0, v1) = range(&values);
+    }
+
+    /// Every series; dots coloured on the scale `(v0, v1)`. Returns the legend's entries.
+    fn draw_series(&self, s: &mut String, f: &Frame, (v0, v1): (Real, Real)) -> Vec<Entry> {
         let mut colour_index = 0;
         let mut legend = Vec::new();
         for series in &self.series {
-            match series.style {
-                Style::Line | Style::Dashed => {
-                    // Unnamed lines are scenery (terrain, walls): dark grey.
-                    let colour = if series.name.is_empty() {
-                        "#444444"
-                    } else {
-                        colour_index += 1;
-                        PALETTE[(colour_index - 1) % PALETTE.len()]
-                    };
-                    let dash = if series.style == Style::Dashed {
-                        r#" stroke-dasharray="8 5""#
-                    } else {
-                        ""
-                    };
-                    let mut d = String::new();
-                    let mut pen_up = true;
-                    for &(x, y) in &series.points {
-                        if !(x.is_finite() && y.is_finite()) {
-                            pen_up = true;
-                            continue;
-                        }
-                        let _ = write!(
-                            d,
-                            "{}{:.2} {:.2} ",
-                            if pen_up { "M" } else { "L" },
-                            sx(x),
-                            sy(y)
-                        );
-                        pen_up = false;
+            if series.style == Style::Dots {
+                for (k, &(x, y)) in series.points.iter().enumerate() {
+                    if !(x.is_finite() && y.is_finite()) {
+                        continue;
                     }
-                    if !d.is_empty() {
-                        let _ = write!(
-                            s,
-                            r#"<path d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"#
-                        );
-                    }
-                    if !series.name.is_empty() {
-                        legend.push((series.name.clone(), colour, series.style));
-                    }
+                    let v = series.values.get(k).copied().unwrap_or(v0);
+                    let _ = write!(
+                        s,
+                        r#"<circle cx="{:.1}" cy="{:.1}" r="1.6" fill="{}"/>"#,
+                        f.sx(x),
+                        f.sy(y),
+                        colour_map((v - v0) / (v1 - v0).max(1e-300))
+                    );
                 }
-                Style::Dots => {
-                    for (k, &(x, y)) in series.points.iter().enumerate() {
-                        if !(x.is_finite() && y.is_finite()) {
-                            continue;
-                        }
-                        let v = series.values.get(k).copied().unwrap_or(v0);
-                        let _ = write!(
-                            s,
-                            r#"<circle cx="{:.1}" cy="{:.1}" r="1.6" fill="{}"/>"#,
-                            sx(x),
-                            sy(y),
-                            colour_map((v - v0) / (v1 - v0).max(1e-300))
-                        );
-                    }
-                }
+                continue;
             }
-        }
-        s.push_str("</g>");
-        // Legend, top right inside the plot, as wide as its longest label (about 0.56 em a
-        // character at 13 px) and with rows packed closer when there are many.
-        let longest = legend
-            .iter()
-            .map(|(name, _, _)| name.chars().count())
-            .max()
-            .unwrap_or(0) as Real;
-        let row = Real::min(22.0, (ph - 20.0) / legend.len().max(1) as Real);
-        let font = Real::min(13.0, row * 0.6).max(8.0);
-        let box_width = Real::min(pw - 10.0, 45.0 + 0.56 * font * longest);
-        for (k, (name, colour, style)) in legend.iter().enumerate() {
-            let y = top + 20.0 + row * k as Real;
-            let x = left + pw - box_width - 5.0;
-            let dash = if *style == Style::Dashed {
-                r#" stroke-dasharray="8 5""#
+            // Unnamed lines are scenery (terrain, walls): dark grey.
+            let colour = if series.name.is_empty() {
+                "#444444"
             } else {
-                ""
+                colour_index += 1;
+                PALETTE[(colour_index - 1) % PALETTE.len()]
             };
+            draw_line(s, f, series, colour);
+            if !series.name.is_empty() {
+                legend.push((series.name.clone(), colour, series.style));
+            }
+        }
+        legend
+    }
+
+    /// The colour bar of the dots' scale `(v0, v1)`, right of the plot.
+    fn colour_bar(&self, s: &mut String, f: &Frame, (v0, v1): (Real, Real)) {
+        let (bx, by, bh) = (f.left + f.pw + 30.0, f.top, f.ph);
+        for k in 0..50 {
+            let f = k as Real / 49.0;
             let _ = write!(
                 s,
-                r#"<rect x="{:.1}" y="{:.1}" width="{box_width:.1}" height="{row:.1}" fill="white" fill-opacity="0.8"/><line x1="{x:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="2"{dash}/><text x="{:.1}" y="{:.1}" font-size="{font:.1}">{}</text>"#,
-                x - 5.0,
-                y - row / 2.0 - 1.0,
-                x + 30.0,
-                x + 38.0,
-                y + font * 0.38,
-                esc(name)
+                r#"<rect x="{bx:.1}" y="{:.1}" width="20" height="{:.1}" fill="{}"/>"#,
+                by + bh * (1.0 - f) - bh / 50.0,
+                bh / 50.0 + 0.5,
+                colour_map(f)
             );
         }
-        if dots {
-            // Colour bar.
-            let (bx, by, bh) = (left + pw + 30.0, top, ph);
-            for k in 0..50 {
-                let f = k as Real / 49.0;
-                let _ = write!(
-                    s,
-                    r#"<rect x="{bx:.1}" y="{:.1}" width="20" height="{:.1}" fill="{}"/>"#,
-                    by + bh * (1.0 - f) - bh / 50.0,
-                    bh / 50.0 + 0.5,
-                    colour_map(f)
-                );
-            }
-            for (f, v) in [(0.0, v0), (0.5, 0.5 * (v0 + v1)), (1.0, v1)] {
-                let _ = write!(
-                    s,
-                    r#"<text x="{:.1}" y="{:.1}" font-size="13">{}</text>"#,
-                    bx + 26.0,
-                    by + bh * (1.0 - f) + 5.0,
-                    tick_label(v)
-                );
-            }
+        for (f, v) in [(0.0, v0), (0.5, 0.5 * (v0 + v1)), (1.0, v1)] {
             let _ = write!(
                 s,
-                r#"<text x="{:.1}" y="{:.1}" font-size="14" text-anchor="middle" transform="rotate(-90 {:.1} {:.1})">{}</text>"#,
-                bx + 95.0,
-                by + 0.5 * bh,
-                bx + 95.0,
-                by + 0.5 * bh,
-                esc(&self.colour_label)
+                r#"<text x="{:.1}" y="{:.1}" font-size="13">{}</text>"#,
+                bx + 26.0,
+                by + bh * (1.0 - f) + 5.0,
+                tick_label(v)
             );
         }
-        s.push_str("</svg>\n");
-        s
+        let _ = write!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" font-size="14" text-anchor="middle" transform="rotate(-90 {:.1} {:.1})">{}</text>"#,
+            bx + 95.0,
+            by + 0.5 * bh,
+            bx + 95.0,
+            by + 0.5 * bh,
+            esc(&self.colour_label)
+        );
     }
 
     /// Writes `<stem>.svg` (text as paths) and `<stem>.png` (WIDTH × HEIGHT).
@@ -333,6 +307,94 @@ impl Chart {
         let png_path = stem.with_extension("png");
         std::fs::write(&png_path, png).map_err(OutputError::at(&png_path))?;
         Ok(())
+    }
+}
+
+/// A legend entry: name, colour, style.
+type Entry = (String, &'static str, Style);
+
+/// Where the data goes on the page: the plot area (px) and the data range it shows.
+struct Frame {
+    left: Real,
+    top: Real,
+    pw: Real,
+    ph: Real,
+    /// Range of x and of y shown (data units).
+    x: (Real, Real),
+    y: (Real, Real),
+}
+
+impl Frame {
+    fn sx(&self, x: Real) -> Real {
+        self.left + (x - self.x.0) / (self.x.1 - self.x.0) * self.pw
+    }
+
+    fn sy(&self, y: Real) -> Real {
+        self.top + self.ph - (y - self.y.0) / (self.y.1 - self.y.0) * self.ph
+    }
+}
+
+fn dash(style: Style) -> &'static str {
+    if style == Style::Dashed {
+        r#" stroke-dasharray="8 5""#
+    } else {
+        ""
+    }
+}
+
+/// A line or dashed series as one path; a point that is not finite lifts the pen.
+fn draw_line(s: &mut String, f: &Frame, series: &Series, colour: &str) {
+    let mut d = String::new();
+    let mut pen_up = true;
+    for &(x, y) in &series.points {
+        if !(x.is_finite() && y.is_finite()) {
+            pen_up = true;
+            continue;
+        }
+        let _ = write!(
+            d,
+            "{}{:.2} {:.2} ",
+            if pen_up { "M" } else { "L" },
+            f.sx(x),
+            f.sy(y)
+        );
+        pen_up = false;
+    }
+    if !d.is_empty() {
+        let dash = dash(series.style);
+        let _ = write!(
+            s,
+            r#"<path d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"#
+        );
+    }
+}
+
+/// The legend, top right inside the plot, as wide as its longest label (about 0.56 em a
+/// character at 13 px) and with rows packed closer when there are many.
+fn draw_legend(s: &mut String, f: &Frame, legend: &[Entry]) {
+    let (left, top, pw, ph) = (f.left, f.top, f.pw, f.ph);
+    let longest = legend
+        .iter()
+        .map(|(name, _, _)| name.chars().count())
+        .max()
+        .unwrap_or(0) as Real;
+    let row = Real::min(22.0, (ph - 20.0) / legend.len().max(1) as Real);
+    let font = Real::min(13.0, row * 0.6).max(8.0);
+    let box_width = Real::min(pw - 10.0, 45.0 + 0.56 * font * longest);
+    for (k, (name, colour, style)) in legend.iter().enumerate() {
+        let y = top + 20.0 + row * k as Real;
+        let x = left + pw - box_width - 5.0;
+        let dash = dash(*style);
+        let _ = write!(
+            s,
+            r#"<rect x="{:.1}" y="{:.1}" width="{box_width:.1}" height="{row:.1}" fill="white" fill-opacity="0.8"/><line x1="{x:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="2"{dash}/><text x="{:.1}" y="{:.1}" font-size="{font:.1}">{}</text>"#,
+            x - 5.0,
+            y - row / 2.0 - 1.0,
+            x + 30.0,
+            x + 38.0,
+            y + font * 0.38,
+            esc(name)
+        );
     }
 }
 

@@ -61,18 +61,8 @@ pub fn vtp(solver: &Solver) -> String {
         s,
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <PolyData>\n    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n      <Points>\n        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n"
     );
-    for x in &p.x {
-        let _ = writeln!(s, "{} 0 {}", x.x, x.y);
-    }
-    s.push_str("        </DataArray>\n      </Points>\n      <Verts>\n        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
-    for i in 0..n {
-        let _ = writeln!(s, "{i}");
-    }
-    s.push_str("        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
-    for i in 0..n {
-        let _ = writeln!(s, "{}", i + 1);
-    }
-    s.push_str("        </DataArray>\n      </Verts>\n      <PointData Scalars=\"speed\" Vectors=\"velocity\">\n");
+    points_and_verts(&mut s, p);
+    s.push_str("      <PointData Scalars=\"speed\" Vectors=\"velocity\">\n");
     let pressure = solver.pressure();
     let stress = solver.stress();
     let rates = solver.rates();
@@ -137,6 +127,23 @@ pub fn vtp(solver: &Solver) -> String {
     s
 }
 
+/// The points (s, 0, z) and one vertex per point.
+fn points_and_verts(s: &mut String, p: &crate::sph::Particles) {
+    for x in &p.x {
+        let _ = writeln!(s, "{} 0 {}", x.x, x.y);
+    }
+    s.push_str("        </DataArray>\n      </Points>\n      <Verts>\n        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
+    for i in 0..p.len() {
+        let _ = writeln!(s, "{i}");
+    }
+    s.push_str("        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
+    for i in 0..p.len() {
+        let _ = writeln!(s, "{}", i + 1);
+    }
+    s.push_str("        </DataArray>\n      </Verts>\n");
+}
+
+/// One point-data array, a value (of `comps` components) a line.
 fn array(s: &mut String, name: &str, ty: &str, comps: usize, values: impl Iterator<Item = String>) {
     let _ = writeln!(
         s,
