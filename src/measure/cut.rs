@@ -12,7 +12,7 @@
 //!   buffer's downstream end, when an inflow feeds the scene): its backwater is then held by
 //!   the cut or disturbs the inlet that stands in for the flow from upstream.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::dead_zone::DeadZone;
 use super::impact::StructureLoad;
@@ -22,7 +22,8 @@ use crate::scenario::scene::{
 };
 
 /// The check of a cut profile, for the summary.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CutInfluence {
     /// Chainage range of the whole profile (m).
     pub profile_m: [Real; 2],
@@ -34,10 +35,11 @@ pub struct CutInfluence {
     pub outflow_at_kept_end: u64,
     /// Chainage a dead zone must stay downstream of (m): a kernel support below the kept
     /// start, or below the inlet buffer's downstream end when an inflow feeds the scene.
+    #[serde(deserialize_with = "crate::output::summary::real")]
     pub dead_zone_limit_m: Real,
     /// The most upstream chainage any structure's dead zone reached over the run (m); absent
     /// without a dead zone.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dead_zone_reach_m: Option<Real>,
     /// Whether any sign of influence was found.
     pub influenced: bool,

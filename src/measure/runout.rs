@@ -1,6 +1,6 @@
 //! Runout over a run.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::flow::{FlowRecord, MATERIAL_NEIGHBOURS};
 use crate::math::Real;
@@ -20,21 +20,28 @@ pub struct RunoutTracker {
 }
 
 /// The runout result with its definition, for the summary.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Runout {
     /// How runout is defined.
     pub definition: String,
     /// Runout chainage (m).
+    #[serde(deserialize_with = "crate::output::summary::real")]
     pub runout_s_m: Real,
     /// Time the runout was reached (s).
+    #[serde(deserialize_with = "crate::output::summary::real")]
     pub runout_time_s: Real,
     /// Ground elevation at the runout (m).
+    #[serde(deserialize_with = "crate::output::summary::real")]
     pub runout_z_m: Real,
     /// Highest point of the release (m).
+    #[serde(deserialize_with = "crate::output::summary::real")]
     pub release_top_s_m: Real,
     /// Elevation of the highest point of the release (m).
+    #[serde(deserialize_with = "crate::output::summary::real")]
     pub release_top_z_m: Real,
     /// Travel angle α (degrees): tan α = Δz/Δs from the top of the release to the runout.
+    #[serde(deserialize_with = "crate::output::summary::real")]
     pub travel_angle_deg: Real,
 }
 

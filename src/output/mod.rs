@@ -7,7 +7,7 @@
 //! - [`probes`] writes `probes.csv`.
 //! - [`dead_zones`] writes `dead_zones.csv`.
 //! - [`velocity_profiles`] writes `velocity_profiles.csv`.
-//! - [`summary`] writes `summary.json`.
+//! - [`summary`] writes `summary.json` and reads it back.
 //! - [`vtk`] writes particle snapshots `snapshots/particles_NNNNN.vtp` and the `particles.pvd`
 //!   collection that ParaView opens.
 //! - [`envelopes`] writes `envelopes.csv`.

@@ -1,8 +1,15 @@
 //! `summary.json`: the headline numbers of a run, each with its definition.
+//!
+//! Written by [`Summary::write`] and read back by [`Summary::from_json`] (`talus report`
+//! reads it so): one type both ways, so that a field renamed on one side cannot blank the
+//! other. Unknown fields are errors. JSON has no NaN or infinity: serde_json writes them as
+//! `null`, and a number read as `null` is NaN.
+
+mod derived;
 
 use std::path::Path;
 
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
 
 use super::OutputError;
 use crate::math::Real;
@@ -12,7 +19,8 @@ use crate::scenario::scene::DerivedNumerics;
 
 /// The whole summary. Everything outside `run` is physics and does not depend on the number of
 /// threads or the machine.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Summary {
     /// Version of talus that made the run.
     pub talus_version: String,
@@ -25,11 +33,12 @@ pub struct Summary {
     /// Why the run ended.
     pub stop_reason: String,
     /// The diagnosis when the run failed.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
     /// Solver steps.
     pub steps: u64,
     /// Simulated time at the end (s).
+    #[serde(deserialize_with = "real")]
     pub end_time_s: Real,
     /// Particle counts.
     pub particles: ParticleCounts,
@@ -38,26 +47,30 @@ pub struct Summary {
     /// Runout and travel angle.
     pub runout: Runout,
     /// Largest particle speed seen at an output time (m/s).
+    #[serde(deserialize_with = "real")]
     pub max_speed_m_s: Real,
     /// When it was seen (s).
+    #[serde(deserialize_with = "real")]
     pub max_speed_time_s: Real,
     /// Every guard that acted.
     pub guards: Guards,
     /// The load on each structure and end wall (from `structures.csv`).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub structures: Vec<StructureSummary>,
     /// When `terrain.keep` cut the profile: whether the cut influenced the run, with every
     /// sign found (`measure::cut`).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub terrain_cut: Option<CutInfluence>,
     /// Derived numerics at the start.
+    #[serde(deserialize_with = "derived::read")]
     pub derived: DerivedNumerics,
     /// Machine-dependent figures of the run.
     pub run: RunInfo,
 }
 
 /// Particle counts.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ParticleCounts {
     /// At the start.
     pub initial: u64,
@@ -73,100 +86,137 @@ pub struct ParticleCounts {
 }
 
 /// Mass balance, kg per metre of width.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MassBalance {
     /// Released mass.
+    #[serde(deserialize_with = "real")]
     pub initial_kg_per_m: Real,
     /// Entered through the inflow, its initial buffer included.
+    #[serde(deserialize_with = "real")]
     pub injected_kg_per_m: Real,
     /// In the domain at the end.
+    #[serde(deserialize_with = "real")]
     pub in_domain_kg_per_m: Real,
     /// Left through an open end.
+    #[serde(deserialize_with = "real")]
     pub outflow_kg_per_m: Real,
     /// Escaped.
+    #[serde(deserialize_with = "real")]
     pub escaped_kg_per_m: Real,
     /// (in domain + outflow + escaped − initial − injected) / (initial + injected).
+    #[serde(deserialize_with = "real")]
     pub relative_error: Real,
 }
 
 /// The load history of one structure, per metre of width.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct StructureSummary {
     /// Its name.
     pub name: String,
     /// Largest normal force over the output times (N/m).
+    #[serde(deserialize_with = "real")]
     pub peak_normal_force_n_per_m: Real,
     /// When it occurred (s).
+    #[serde(deserialize_with = "real")]
     pub peak_time_s: Real,
     /// Normal force at the last output time (N/m).
+    #[serde(deserialize_with = "real")]
     pub final_normal_force_n_per_m: Real,
     /// ∫ normal force dt over the run, trapezoidal between output times (N·s/m).
+    #[serde(deserialize_with = "real")]
     pub impulse_n_s_per_m: Real,
     /// Largest face pressure over the output times (Pa), over bands one particle spacing high.
+    #[serde(deserialize_with = "real")]
     pub peak_pressure_pa: Real,
     /// When it occurred (s).
+    #[serde(deserialize_with = "real")]
     pub peak_pressure_time_s: Real,
     /// For a structure of the scenario (not an end wall): the approaching flow, k and the dead
     /// zone.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub assessment: Option<Assessment>,
 }
 
 /// What an engineer reads off a structure's load: the approaching flow at the probe, k beside
 /// the engineering range and the momentum balance, the loading's duration, the dead zone.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Assessment {
     /// Chainage of the foot of the upstream face (m).
+    #[serde(deserialize_with = "real")]
     pub s_m: Real,
     /// Height (m).
+    #[serde(deserialize_with = "real")]
     pub height_m: Real,
     /// Chainage of the probe of the approaching flow (m).
+    #[serde(deserialize_with = "real")]
     pub probe_s_m: Real,
     /// Pressure above which the structure counts as loaded (Pa).
+    #[serde(deserialize_with = "real")]
     pub load_threshold_pa: Real,
     /// How the threshold was chosen.
     pub load_threshold_definition: String,
     /// Total time with the maximum face pressure at or above the threshold (s), counted between
     /// output times.
+    #[serde(deserialize_with = "real")]
     pub loaded_duration_s: Real,
     /// Output times at which it was loaded.
     pub loaded_samples: usize,
     /// Approaching flow at the probe, averaged over the loaded output times: depth normal to
     /// the bed (m).
+    #[serde(deserialize_with = "real")]
     pub approach_depth_m: Real,
     /// … mass-weighted density (kg/m³).
+    #[serde(deserialize_with = "real")]
     pub approach_density_kg_m3: Real,
     /// … depth-averaged velocity along the bed (m/s).
+    #[serde(deserialize_with = "real")]
     pub approach_velocity_m_s: Real,
     /// … Froude number v/√(g h cos θ), from the averaged depth and velocity.
+    #[serde(deserialize_with = "real")]
     pub approach_froude: Real,
     /// ρv² of the approaching flow (Pa).
+    #[serde(deserialize_with = "real")]
     pub rho_v2_pa: Real,
     /// k = P_max/(ρv²): the peak face pressure over the approaching flow's ρv².
+    #[serde(deserialize_with = "real")]
     pub k_peak: Real,
     /// k of the mean pressure: (mean normal force over the loaded times / approach depth)/(ρv²).
+    #[serde(deserialize_with = "real")]
     pub k_mean_pressure: Real,
     /// The momentum balance of a flow turned fully by a wall: 1 + 1/(2 Fr²).
+    #[serde(deserialize_with = "real")]
     pub k_momentum_balance: Real,
     /// The range of k used in engineering practice (1 to 4; the founding paper finds 1–2).
     pub k_engineering_range: [Real; 2],
     /// Whether the probe stood inside the dead zone at some output time (then it did not see
     /// the undisturbed approaching flow: set `probe_distance` farther upstream).
     pub probe_in_dead_zone: bool,
-    /// Longest dead zone over the run, along the bed (m), and when (s).
+    /// Longest dead zone over the run, along the bed (m).
+    #[serde(deserialize_with = "real")]
     pub dead_zone_max_length_m: Real,
+    /// When it was longest (s).
+    #[serde(deserialize_with = "real")]
     pub dead_zone_max_length_time_s: Real,
     /// Highest dead zone over the run, normal to the bed (m).
+    #[serde(deserialize_with = "real")]
     pub dead_zone_max_height_m: Real,
-    /// Dead zone at the last output time: length (m) and height (m).
+    /// Dead zone at the last output time: length along the bed (m).
+    #[serde(deserialize_with = "real")]
     pub dead_zone_final_length_m: Real,
+    /// … and height normal to the bed (m).
+    #[serde(deserialize_with = "real")]
     pub dead_zone_final_height_m: Real,
     /// Near-rest speed of the dead-zone definition (m/s).
+    #[serde(deserialize_with = "real")]
     pub rest_speed_m_s: Real,
 }
 
 /// Guard counts.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Guards {
     /// Times the wall guard put a particle that had ended a step behind a wall (or closer than
     /// numerics.guard_distance · dx to it) back in front of it.
@@ -182,20 +232,24 @@ pub struct Guards {
 }
 
 /// Machine-dependent figures.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RunInfo {
     /// Wall-clock time of the step loop (s).
+    #[serde(deserialize_with = "real")]
     pub wall_time_s: Real,
     /// Worker threads.
     pub threads: usize,
     /// Σ particles × steps.
     pub particle_steps: u64,
     /// particle_steps / wall_time_s.
+    #[serde(deserialize_with = "real")]
     pub particle_steps_per_s: Real,
     /// Largest heap held by the solver's particle data and neighbour structure, sampled at
     /// every output time (bytes).
     pub peak_solver_bytes: usize,
     /// peak_solver_bytes per particle at that time (bytes).
+    #[serde(deserialize_with = "real")]
     pub bytes_per_particle: Real,
 }
 
@@ -207,5 +261,215 @@ impl Summary {
             cause: std::io::Error::other(e),
         })?;
         std::fs::write(path, text + "\n").map_err(OutputError::at(path))
+    }
+
+    /// Reads a summary as [`Summary::write`] wrote it.
+    pub fn from_json(text: &str) -> Result<Self, serde_json::Error> {
+        serde_json::from_str(text)
+    }
+}
+
+/// Reads a number of the summary; `null`, which serde_json writes for NaN and ±∞, reads as
+/// NaN.
+pub(crate) fn real<'de, D: Deserializer<'de>>(d: D) -> Result<Real, D::Error> {
+    Ok(Option::<Real>::deserialize(d)?.unwrap_or(Real::NAN))
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::scenario::scene::{DemProfile, InflowDerived, TerrainCut};
+    use crate::sph::timestep::TimeStepLimits;
+
+    /// A summary with every optional part present once and absent once, and numbers that
+    /// are not finite.
+    pub(crate) fn sample() -> Summary {
+        let assessment = Assessment {
+            s_m: 1.6,
+            height_m: 0.01,
+            probe_s_m: 1.3,
+            load_threshold_pa: 75.5,
+            load_threshold_definition: "structure.load_threshold".into(),
+            loaded_duration_s: 0.25,
+            loaded_samples: 25,
+            approach_depth_m: 0.015,
+            approach_density_kg_m3: 1480.0,
+            approach_velocity_m_s: 0.31,
+            approach_froude: 0.9,
+            rho_v2_pa: 142.2,
+            k_peak: 1.7,
+            k_mean_pressure: Real::NAN,
+            k_momentum_balance: 1.617283950617284,
+            k_engineering_range: [1.0, 4.0],
+            probe_in_dead_zone: true,
+            dead_zone_max_length_m: 0.05,
+            dead_zone_max_length_time_s: 2.9,
+            dead_zone_max_height_m: 0.011,
+            dead_zone_final_length_m: 0.04,
+            dead_zone_final_height_m: 0.01,
+            rest_speed_m_s: 0.2,
+        };
+        let load = |name: &str, assessment| StructureSummary {
+            name: name.into(),
+            peak_normal_force_n_per_m: 3.25,
+            peak_time_s: 2.5,
+            final_normal_force_n_per_m: 1.0,
+            impulse_n_s_per_m: 4.5,
+            peak_pressure_pa: 240.0,
+            peak_pressure_time_s: 2.51,
+            assessment,
+        };
+        Summary {
+            talus_version: "0.1.0".into(),
+            scenario: "scenarios/flume.toml".into(),
+            title: "A flume".into(),
+            status: "failed".into(),
+            stop_reason: "stopped by a guard: a particle left".into(),
+            error: Some("a particle left".into()),
+            steps: 12345,
+            end_time_s: 3.0,
+            particles: ParticleCounts {
+                initial: 100,
+                final_: 90,
+                outflow_downstream: 7,
+                outflow_upstream: 0,
+                escaped: 3,
+            },
+            mass_balance: MassBalance {
+                initial_kg_per_m: 0.0,
+                injected_kg_per_m: 0.0,
+                in_domain_kg_per_m: 0.0,
+                outflow_kg_per_m: 0.0,
+                escaped_kg_per_m: 0.0,
+                relative_error: Real::NAN,
+            },
+            runout: Runout {
+                definition: "largest chainage".into(),
+                runout_s_m: Real::NEG_INFINITY,
+                runout_time_s: 0.0,
+                runout_z_m: Real::NAN,
+                release_top_s_m: 0.1,
+                release_top_z_m: 1.0,
+                travel_angle_deg: Real::NAN,
+            },
+            max_speed_m_s: 1.25,
+            max_speed_time_s: 0.5,
+            guards: Guards {
+                wall_guard: 2,
+                escaped: 3,
+                viscosity_capped_particle_steps: 0,
+                viscosity_cap_last_pa_s: None,
+            },
+            structures: vec![
+                load("weir", Some(assessment)),
+                load("upstream end wall", None),
+            ],
+            terrain_cut: Some(CutInfluence {
+                profile_m: [0.0, 2.0],
+                kept_m: [0.5, 2.0],
+                outflow_at_kept_start: 0,
+                outflow_at_kept_end: 0,
+                dead_zone_limit_m: 0.508,
+                dead_zone_reach_m: None,
+                influenced: false,
+                signs: Vec::new(),
+            }),
+            derived: DerivedNumerics {
+                h_m: 0.0026,
+                support_m: 0.0052,
+                particle_mass_kg_per_m: 0.006,
+                particles: 100,
+                initial_time_step_limits_s: TimeStepLimits {
+                    acoustic: 1e-5,
+                    force: 2e-4,
+                    viscous: Real::INFINITY,
+                },
+                wall_segments: 12,
+                dem_profile: Some(DemProfile {
+                    dem: "terrain/dem.asc".into(),
+                    path: "terrain/path.geojson".into(),
+                    path_reversed: false,
+                    spacing_m: 5.0,
+                    samples: 200,
+                    segments: 30,
+                    simplify_tolerance_m: 0.5,
+                    simplify_max_error_m: 0.4,
+                }),
+                inflow: Some(InflowDerived {
+                    mass_rate_kg_per_s_m: 7.0,
+                    depth_m: 0.016,
+                    rows: 8,
+                    speed_m_s: 0.29,
+                    s_m: 0.1,
+                    buffer_length_m: 0.05,
+                    s_end_m: 0.15,
+                }),
+                terrain_cut: Some(TerrainCut {
+                    profile_m: [0.0, 2.0],
+                    kept_m: [0.5, 2.0],
+                }),
+            },
+            run: RunInfo {
+                wall_time_s: 61.5,
+                threads: 1,
+                particle_steps: 1_234_500,
+                particle_steps_per_s: 20_073.17,
+                peak_solver_bytes: 65536,
+                bytes_per_particle: 655.36,
+            },
+        }
+    }
+
+    /// `summary` as `Summary::write` writes it.
+    pub(crate) fn written(summary: &Summary) -> String {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("summary.json");
+        summary.write(&path).unwrap();
+        std::fs::read_to_string(path).unwrap()
+    }
+
+    #[test]
+    fn a_written_summary_reads_back_as_it_was_written() {
+        let mut bare = sample();
+        bare.error = None;
+        bare.structures.clear();
+        bare.terrain_cut = None;
+        bare.derived.dem_profile = None;
+        bare.derived.inflow = None;
+        bare.derived.terrain_cut = None;
+        for summary in [sample(), bare] {
+            let text = written(&summary);
+            let read = Summary::from_json(&text).unwrap();
+            assert_eq!(written(&read), text);
+            assert_eq!(read.title, summary.title);
+            assert_eq!(read.error, summary.error);
+            assert_eq!(read.structures.len(), summary.structures.len());
+            assert_eq!(read.derived.inflow, summary.derived.inflow);
+        }
+        // NaN and ±∞ are written as null and read as NaN.
+        let read = Summary::from_json(&written(&sample())).unwrap();
+        assert!(read.runout.runout_s_m.is_nan());
+        assert!(read.derived.initial_time_step_limits_s.viscous.is_nan());
+        let a = read.structures[0].assessment.as_ref().unwrap();
+        assert!(a.k_mean_pressure.is_nan());
+        assert_eq!(a.k_peak, 1.7);
+        assert_eq!(read.guards.viscosity_cap_last_pa_s, None);
+    }
+
+    #[test]
+    fn a_summary_with_a_field_renamed_or_missing_does_not_read() {
+        let text = written(&sample());
+        let renamed = text.replacen("\"title\":", "\"name_of_run\":", 1);
+        let e = Summary::from_json(&renamed).unwrap_err();
+        assert!(e.to_string().contains("name_of_run"), "{e}");
+        let nested = text.replacen("\"k_peak\":", "\"k\":", 1);
+        assert!(Summary::from_json(&nested).is_err());
+        let missing: String = text
+            .lines()
+            .filter(|l| !l.contains("\"stop_reason\""))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let e = Summary::from_json(&missing).unwrap_err();
+        assert!(e.to_string().contains("missing field `stop_reason`"), "{e}");
     }
 }
