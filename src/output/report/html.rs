@@ -1,0 +1,280 @@
+//! `report.html`: the summary's numbers, the plots inlined as PNG, the model's limits and the
+//! resolved scenario, in one self-contained file.
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+use serde_json::Value;
+
+use super::Table;
+use crate::math::Real;
+use crate::output::summary::{StructureSummary, Summary};
+
+/// The report's section headings, in order: the report holds each of them.
+pub const SECTIONS: [&str; 8] = [
+    "Inputs",
+    "Derived numerics",
+    "Results",
+    "Structures and k",
+    "Plots",
+    "Guards and diagnostics",
+    "Limits of the model",
+    "Resolved scenario",
+];
+
+/// The whole page.
+pub(super) fn html(
+    summary: &Summary,
+    resolved: &str,
+    figures: &str,
+    probes: Option<&Table>,
+) -> String {
+    let mut h = head(summary);
+    inputs(&mut h, summary, resolved);
+    let _ = writeln!(
+        h,
+        "<h2>{}</h2>\n{}",
+        SECTIONS[1],
+        kv(&json(&summary.derived))
+    );
+    results(&mut h, summary);
+    structures(&mut h, &summary.structures, probes);
+    let _ = writeln!(h, "<h2>{}</h2>\n{figures}", SECTIONS[4]);
+    let _ = writeln!(
+        h,
+        "<h2>{}</h2>\n<table><tr><th>guards</th><td>{}</td></tr><tr><th>particles</th><td>{}</td></tr><tr><th>error</th><td>{}</td></tr></table>\n<p>Every guard that acted is counted: the wall guard puts a particle that ended a step behind a wall back in front of it; particles leaving through the top or bottom of the domain are escapes; leaving through an open end is outflow.</p>",
+        SECTIONS[5],
+        kv(&json(&summary.guards)),
+        kv(&json(&summary.particles)),
+        esc(summary.error.as_deref().unwrap_or("none"))
+    );
+    let _ = writeln!(
+        h,
+        "<h2>{}</h2>\n<ul>\n<li>A 2D slice along the flow path: no lateral spreading, no channel walls unless a side-wall friction is set; loads are per metre of width.</li>\n<li>An apparent-viscosity model (Mohr–Coulomb, Lachamp et al. 2002) gives an isotropic stress at rest: a deposit at rest presses on a wall with its full hydrostatic pressure ρ g h, where Rankine's active earth pressure is K_a ρ g h with K_a = (1 − sin φ)/(1 + sin φ) (0.38 for φ = 27°). Static loads from deposits are therefore overestimated, by up to 1/K_a.</li>\n<li>Weakly compressible: the speed of sound is numerical; impact pressures carry acoustic oscillations of period about h/c, and peaks depend on the output interval and the resolution.</li>\n<li>The dead-zone cap ζ⁰_max makes material below v_c very viscous, not rigid: dead zones creep.</li>\n<li>Results depend on the particle spacing Δx; the probe, station and dead-zone definitions resolve one particle spacing.</li>\n</ul>",
+        SECTIONS[6]
+    );
+    let _ = writeln!(
+        h,
+        "<h2>{}</h2>\n<pre>{}</pre>\n</body></html>",
+        SECTIONS[7],
+        esc(resolved)
+    );
+    h
+}
+
+/// The document's head, title and status line.
+fn head(summary: &Summary) -> String {
+    let title = summary.title.as_str();
+    let mut h = String::new();
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>talus report: {}</title>\n<style>body{{font-family:sans-serif;max-width:1000px;margin:2em auto;line-height:1.4}}table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #bbb;padding:3px 8px;text-align:left;vertical-align:top}}figure{{margin:1.5em 0}}figure svg{{max-width:100%;height:auto}}pre{{background:#f4f4f4;padding:1em;overflow-x:auto}}.warn{{color:#a00}}</style></head><body>\n",
+        esc(title)
+    );
+    let _ = writeln!(
+        h,
+        "<h1>talus report: {}</h1>\n<p>talus {} — scenario <code>{}</code>. Status: <b>{}</b> ({}).</p>",
+        esc(title),
+        esc(&summary.talus_version),
+        esc(&summary.scenario),
+        esc(&summary.status),
+        esc(&summary.stop_reason)
+    );
+    h
+}
+
+/// Where the terrain, release, inflow, material and structures came from.
+fn inputs(h: &mut String, summary: &Summary, resolved: &str) {
+    let _ = writeln!(h, "<h2>{}</h2>", SECTIONS[0]);
+    let scenario: Option<toml::Value> = toml::from_str(resolved).ok();
+    let get = |path: &[&str]| -> String {
+        let mut v = scenario.as_ref();
+        for p in path {
+            v = v.and_then(|v| v.get(*p));
+        }
+        v.map_or("–".to_string(), |v| v.to_string())
+    };
+    let _ = writeln!(h, "<table>");
+    for (what, value) in [
+        ("terrain: profile points", get(&["terrain", "points"])),
+        ("terrain: profile CSV", get(&["terrain", "csv"])),
+        ("terrain: DEM", get(&["terrain", "dem"])),
+        ("terrain: flow path", get(&["terrain", "path"])),
+        ("release blocks", get(&["release"])),
+        ("inflow", get(&["inflow"])),
+        ("material", get(&["material"])),
+        ("bed", get(&["bed"])),
+        ("structures", get(&["structure"])),
+    ] {
+        let _ = writeln!(
+            h,
+            "<tr><th>{what}</th><td><code>{}</code></td></tr>",
+            esc(&value)
+        );
+    }
+    let _ = writeln!(
+        h,
+        "</table>\n<p>Where the terrain came from: the files above; the DEMs, paths and profiles shipped with talus are listed with their origin and licence in <code>terrain/README.md</code>.</p>"
+    );
+    if let Some(d) = &summary.derived.dem_profile {
+        let _ = writeln!(h, "<p>Profile from the DEM: {}</p>", kv(&json(d)));
+    }
+}
+
+/// The headline results.
+fn results(h: &mut String, s: &Summary) {
+    let _ = writeln!(h, "<h2>{}</h2>\n<table>", SECTIONS[2]);
+    for (what, v) in [
+        ("steps", json(&s.steps)),
+        ("end time (s)", json(&s.end_time_s)),
+        ("particles", json(&s.particles)),
+        ("mass balance (kg per m of width)", json(&s.mass_balance)),
+        ("runout", json(&s.runout)),
+        ("largest speed (m/s)", json(&s.max_speed_m_s)),
+        ("when (s)", json(&s.max_speed_time_s)),
+        ("run", json(&s.run)),
+    ] {
+        let _ = writeln!(h, "<tr><th>{what}</th><td>{}</td></tr>", kv(&v));
+    }
+    let _ = writeln!(h, "</table>");
+}
+
+/// Each structure's loads, its k beside the engineering range and the momentum balance, and
+/// the probes' definitions.
+fn structures(h: &mut String, structures: &[StructureSummary], probes: Option<&Table>) {
+    let _ = writeln!(
+        h,
+        "<h2>{}</h2>\n<p>k = P_max/(ρv²), with ρ and v the density and depth-averaged velocity of the approaching flow at the structure's probe, averaged over the output times at which the structure is loaded (face pressure at or above the load threshold). Beside it: the engineering range of k (1 to 4; the founding paper finds 1–2) and the momentum balance of a flow turned fully by a wall, P/(ρv²) = 1 + 1/(2 Fr²), Fr = v/√(g h cos θ), which k_mean (the mean pressure F/h over ρv²) should meet for a steady stream.</p>",
+        SECTIONS[3]
+    );
+    if structures.is_empty() {
+        let _ = writeln!(h, "<p>No structure or end wall in this scene.</p>");
+    }
+    for s in structures {
+        let mut loads = json(s);
+        if let Some(m) = loads.as_object_mut() {
+            m.remove("assessment");
+        }
+        let _ = writeln!(h, "<h3>{}</h3>\n{}", esc(&s.name), kv(&loads));
+        if let Some(a) = &s.assessment {
+            let _ = writeln!(
+                h,
+                "<table><tr><th>k_peak = P_max/(ρv²)</th><th>k_mean = (F/h)/(ρv²)</th><th>momentum balance 1 + 1/(2Fr²)</th><th>engineering range</th><th>ρv² (Pa)</th><th>Fr</th></tr><tr><td>{}</td><td>{}</td><td>{}</td><td>1 – 4</td><td>{}</td><td>{}</td></tr></table>",
+                num(a.k_peak),
+                num(a.k_mean_pressure),
+                num(a.k_momentum_balance),
+                num(a.rho_v2_pa),
+                num(a.approach_froude)
+            );
+            if a.probe_in_dead_zone {
+                let _ = writeln!(
+                    h,
+                    "<p class=\"warn\">The dead zone reached the probe: it did not see the undisturbed approaching flow. Set <code>probe_distance</code> farther upstream.</p>"
+                );
+            }
+            let _ = writeln!(h, "{}", kv(&json(a)));
+        }
+    }
+    if let Some(p) = probes {
+        let _ = writeln!(
+            h,
+            "<p>Probe definitions (<code>probes.csv</code>): {}</p>",
+            esc(&p.notes.join("; "))
+        );
+    }
+}
+
+/// A part of the summary as JSON, as `summary.json` holds it (NaN and ±∞ as `null`).
+fn json(v: &impl Serialize) -> Value {
+    serde_json::to_value(v).unwrap_or(Value::Null)
+}
+
+/// A JSON value as HTML: an object as a two-column table (nested objects inline).
+fn kv(v: &Value) -> String {
+    match v {
+        Value::Object(m) => {
+            let mut s = String::from("<table>");
+            for (k, v) in m {
+                let _ = write!(s, "<tr><th>{}</th><td>{}</td></tr>", esc(k), kv(v));
+            }
+            s.push_str("</table>");
+            s
+        }
+        Value::Array(a) => a.iter().map(kv).collect::<Vec<_>>().join(" "),
+        Value::Number(n) => n.as_f64().map_or("–".into(), num),
+        Value::String(t) => esc(t),
+        Value::Null => "–".into(),
+        Value::Bool(b) => b.to_string(),
+    }
+}
+
+/// A number: whole numbers as they are, others to four decimals, "–" where not finite.
+fn num(x: Real) -> String {
+    if !x.is_finite() {
+        "–".into()
+    } else if x.fract() == 0.0 && x.abs() < 1e15 {
+        format!("{x}")
+    } else {
+        format!("{x:.4}")
+    }
+}
+
+/// Text escaped for HTML.
+pub(super) fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// A plot as a figure, its PNG inlined.
+pub(super) fn figure(stem: &str, caption: &str, png: &[u8]) -> String {
+    format!(
+        "<figure id=\"plot-{stem}\"><img alt=\"{}\" width=\"{}\" height=\"{}\" src=\"data:image/png;base64,{}\"><figcaption>{} (<code>plots/{stem}.png</code>, <code>plots/{stem}.svg</code>)</figcaption></figure>",
+        esc(caption),
+        crate::output::plot::WIDTH,
+        crate::output::plot::HEIGHT,
+        base64(png),
+        esc(caption)
+    )
+}
+
+/// Standard base64 (RFC 4648, with padding), for the PNGs inlined in the report.
+fn base64(bytes: &[u8]) -> String {
+    const ABC: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for k in 0..4 {
+            if k <= chunk.len() {
+                out.push(ABC[((n >> (18 - 6 * k)) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn base64_matches_rfc_4648_examples() {
+        for (plain, coded) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(super::base64(plain.as_bytes()), coded);
+        }
+    }
+}
