@@ -21,18 +21,41 @@ use crate::scenario::{Scenario, Scene};
 /// Why a convergence study could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum ConvergeError {
+    /// The scenario file cannot be read or parsed.
     #[error("{path}: {message}")]
-    Scenario { path: PathBuf, message: String },
-    #[error("option `{option}`: {message}")]
-    Option { option: String, message: String },
-    #[error("run at Δx = {dx} m ({option}): {message}")]
-    Run {
-        dx: Real,
-        option: String,
+    Scenario {
+        /// The scenario file.
+        path: PathBuf,
+        /// What is wrong.
         message: String,
     },
+    /// An option (`key=value`) cannot be applied to the scenario.
+    #[error("option `{option}`: {message}")]
+    Option {
+        /// The option as given.
+        option: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// One run of the study failed.
+    #[error("run at Δx = {dx} m ({option}): {message}")]
+    Run {
+        /// Particle spacing of the run (m).
+        dx: Real,
+        /// Option label of the run ("as given" for the scenario itself).
+        option: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// An earlier study's `convergence.csv` cannot be read.
     #[error("--before {path}: {message}")]
-    Before { path: PathBuf, message: String },
+    Before {
+        /// Its `convergence.csv`.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// An output file cannot be written.
     #[error(transparent)]
     Output(#[from] OutputError),
 }
@@ -55,8 +78,9 @@ pub struct Level {
     pub dx: Real,
     /// Particles at the start.
     pub particles: usize,
-    /// Steps and particle-steps.
+    /// Time steps taken.
     pub steps: u64,
+    /// Particle-steps: the particles in each step, summed over the steps.
     pub particle_steps: u64,
     /// Wall time of the step loop (s).
     pub wall_time_s: Real,

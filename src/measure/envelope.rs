@@ -8,8 +8,9 @@ use crate::sph::Solver;
 /// Largest speed and flow depth per chainage bin, over every observed instant.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Envelopes {
-    /// First chainage (m) and bin width (m).
+    /// Chainage of the first bin's start (m).
     pub s0: Real,
+    /// Bin width (m).
     pub ds: Real,
     /// Largest particle speed seen in each bin (m/s); 0 where no material passed.
     pub max_speed: Vec<Real>,

@@ -22,21 +22,35 @@ pub enum ScenarioError {
     /// The file cannot be read.
     #[error("cannot read scenario {path}: {cause}")]
     Io {
+        /// The scenario file.
         path: PathBuf,
+        /// Why it could not be read.
         // Not named `source`: the message carries it, and a source would print it again in
         // `{:#}` chains.
         cause: std::io::Error,
     },
     /// The TOML is malformed or does not match the schema (the message names line and key).
     #[error("{path}: {message}")]
-    Parse { path: PathBuf, message: String },
+    Parse {
+        /// The scenario file.
+        path: PathBuf,
+        /// What is wrong, with line and key.
+        message: String,
+    },
     /// A value is out of range or inconsistent.
     #[error("{path}: {message}")]
-    Invalid { path: PathBuf, message: String },
+    Invalid {
+        /// The scenario file.
+        path: PathBuf,
+        /// Which value, and what is wrong with it.
+        message: String,
+    },
     /// The terrain could not be built.
     #[error("{path}: terrain: {cause}")]
     Terrain {
+        /// The scenario file.
         path: PathBuf,
+        /// What is wrong with the terrain.
         cause: crate::terrain::TerrainError,
     },
 }

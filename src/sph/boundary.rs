@@ -70,11 +70,13 @@ pub struct WallModel {
     pub dx: Real,
     /// g Δx/2 (m²/s²): the hydrostatic pressure of the top particle layer, per unit density.
     pub hydrostatic_scale: Real,
-    /// Artificial viscosity coefficient a, speed of sound c (m/s), smoothing length h (m) and
-    /// η² (m²) of Eqs. 7–8, for the walls' share.
+    /// Artificial viscosity coefficient a of Eqs. 7–8 (dimensionless), for the walls' share.
     pub alpha: Real,
+    /// Speed of sound c (m/s) of Eqs. 7–8.
     pub c: Real,
+    /// Smoothing length h (m) of Eqs. 7–8.
     pub h: Real,
+    /// η² (m²) of Eqs. 7–8, which keeps the viscosity finite as particles meet.
     pub eta2: Real,
 }
 

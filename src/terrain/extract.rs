@@ -13,8 +13,9 @@ use crate::math::Real;
 pub struct Sample {
     /// Chainage: horizontal distance along the path from its first (top) vertex (m).
     pub s: Real,
-    /// Map position (m).
+    /// Map x (m).
     pub x: Real,
+    /// Map y (m).
     pub y: Real,
     /// DEM elevation, bilinear between cell centres (m).
     pub z: Real,

@@ -55,62 +55,98 @@ pub enum TerrainError {
     /// A file could not be read.
     #[error("cannot read {path}: {cause}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// Why it could not be read.
         // Not named `source`: the message carries it, and a source would print it again in
         // `{:#}` chains.
         cause: std::io::Error,
     },
-    /// A CSV line is malformed.
+    /// A text input (CSV, JSON, ASCII grid, a command-line value) is malformed, or a file
+    /// format is not supported.
     #[error("{origin}, line {line}: {message}")]
     Csv {
+        /// The input named in the message: a file path or a command-line option.
         origin: String,
+        /// Line number, from 1; 0 where the fault is not on one line.
         line: u64,
+        /// What is wrong.
         message: String,
     },
     /// The profile has too few points.
     #[error("{origin}: a profile needs at least 2 points, found {found}")]
-    TooFewPoints { origin: String, found: usize },
+    TooFewPoints {
+        /// The input named in the message.
+        origin: String,
+        /// How many points it has.
+        found: usize,
+    },
     /// The chainage does not grow strictly.
     #[error(
         "{origin}, {at}: chainage s must grow strictly downhill, but s = {s} m follows s = {previous} m"
     )]
     NotMonotonic {
+        /// The input named in the message.
         origin: String,
+        /// Where in it: `point k`, or `line k` of a file.
         at: String,
+        /// Chainage of the point before (m).
         previous: f64,
+        /// Chainage of this point (m).
         s: f64,
     },
     /// A raster cannot be read.
     #[error("{origin}: {message}")]
-    Raster { origin: String, message: String },
+    Raster {
+        /// The file: a raster, or a shapefile.
+        origin: String,
+        /// What is wrong.
+        message: String,
+    },
     /// The path leaves the DEM or crosses nodata.
     #[error(
         "{path}: at chainage s = {s:.2} m, map coordinate ({x:.3}, {y:.3}), the path {reason} of {dem}"
     )]
     PathOffGrid {
+        /// The flow path file.
         path: String,
+        /// The DEM file.
         dem: String,
+        /// Chainage of the sample along the path (m).
         s: f64,
+        /// Map x of the sample (m).
         x: f64,
+        /// Map y of the sample (m).
         y: f64,
+        /// What the path does there: leaves the DEM or crosses nodata cells.
         reason: &'static str,
     },
     /// The path has no length.
     #[error("{origin}: the path has zero length")]
-    ZeroLength { origin: String },
+    ZeroLength {
+        /// The flow path file.
+        origin: String,
+    },
     /// The DEM and the path name different coordinate systems.
     #[error("{dem} is in EPSG:{dem_epsg} but {path} is in EPSG:{path_epsg}: reproject one of them")]
     CrsMismatch {
+        /// The DEM file.
         dem: String,
+        /// EPSG code of the DEM's coordinate system.
         dem_epsg: u32,
+        /// The flow path file.
         path: String,
+        /// EPSG code of the path's coordinate system.
         path_epsg: u32,
     },
     /// A coordinate is NaN or infinite.
     #[error("{origin}, {at}: coordinate is not a finite number ({value})")]
     NotFinite {
+        /// The input named in the message.
         origin: String,
+        /// Where in it: `point k`, or `line k` of a file.
         at: String,
+        /// The offending value.
         value: f64,
     },
 }

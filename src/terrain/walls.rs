@@ -41,7 +41,9 @@ pub struct WallOwner {
 /// A straight wall segment from `a` to `b`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Segment {
+    /// Start point (m).
     pub a: Vec2,
+    /// End point (m).
     pub b: Vec2,
     /// Unit tangent from a to b.
     pub t: Vec2,
@@ -82,6 +84,7 @@ impl Segment {
 /// A convex polygon, vertices counter-clockwise.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConvexPolygon {
+    /// Vertices (m), counter-clockwise.
     pub vertices: Vec<Vec2>,
 }
 
