@@ -40,7 +40,12 @@ proptest! {
         if brute.distance < 0.05 {
             let near = walls.closest_near(p).expect("a wall within the query radius is found");
             prop_assert!((near.distance - brute.distance).abs() < 1e-12);
-            prop_assert!((near.point - brute.point).norm() < 1e-9 || (near.distance - brute.distance).abs() < 1e-15);
+            // The point is checked on its own: where two segments tie (a corner) the two
+            // searches may name different points, but each must lie on the segment it names
+            // and at the distance it gives.
+            let on = walls.segments[near.segment as usize].closest_point(near.point);
+            prop_assert!((on - near.point).norm() < 1e-12, "{:?} is off its segment", near.point);
+            prop_assert!(((near.point - p).norm() - near.distance).abs() < 1e-12);
         }
         // Exhaustive check of the distance itself: sample every segment finely.
         let sampled = walls
@@ -65,7 +70,7 @@ fn convex_vertex_closest_point_is_the_vertex() {
 }
 
 #[test]
-fn concave_corner_at_the_foot_of_a_weir() {
+fn bed_and_face_meet_at_a_weirs_foot_with_solid_behind_every_segment() {
     let walls = scene_walls();
     let z_foot = walls.profile().z_at(2.3).unwrap();
     let foot = vec2(2.3, z_foot);
