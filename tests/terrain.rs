@@ -27,7 +27,7 @@ fn body_value(text: &str, header_lines: usize, n: usize) -> f64 {
 }
 
 #[test]
-fn ascii_grids_with_corner_and_centre_headers() {
+fn ascii_grids_with_corner_and_centre_headers_put_each_cell_value_at_its_centre() {
     for (file, corner) in [
         ("avaframe/avaAlr/avaAlr_dem.asc", true),
         ("avaframe/avaWog/avaWog_dem.asc", false),
@@ -72,7 +72,7 @@ fn ascii_grids_with_corner_and_centre_headers() {
 const SMALL: &str = "3 1 2\n4 5 6\n";
 
 #[test]
-fn header_variants_and_registration_shift() {
+fn ascii_grid_header_variants_agree_but_for_the_half_cell_registration_shift() {
     let corner = ascii_grid::parse(
         &format!(
             "NCOLS 3\nNROWS 2\nXLLCORNER 100\nYLLCORNER 200\nCELLSIZE 4.997678230579\n{SMALL}"
@@ -330,8 +330,11 @@ time = 1.0
         "s_end {}",
         r.s_end
     );
+    // The profile the walls are built from is simplified (tolerance 0.1 Δx = 0.1 m): 1557
+    // samples, 1556 segments, become 512. Unsimplified it would keep samples − 1 segments,
+    // so `segments < samples` alone holds either way.
     let dem = scene.derived.dem_profile.as_ref().unwrap();
-    assert!(dem.segments < dem.samples, "{dem:?}");
+    assert!(2 * dem.segments < dem.samples - 1, "{dem:?}");
     assert!(scene.solver.particles().len() > 300);
 }
 
@@ -383,10 +386,12 @@ fn geotiff_layouts_agree_with_the_ascii_window() {
             asc.x0,
             asc.y0
         );
+        // avaWog's elevations are Float32 numbers written out in full (1586.7108154296875 m
+        // at most here), so the Float32 and Float64 files hold the window's values exactly;
+        // GDAL rounds them to whole metres for Int16.
+        let tol = if integer { 0.5 } else { 0.0 };
         for (a, b) in g.z.iter().zip(&asc.z) {
-            // Float32 holds these elevations to 1e-4 m; Int16 truncates them.
-            let tol = if integer { 1.0 } else { 1e-3 };
-            assert!((a - b).abs() < tol, "{file}: {a} vs {b}");
+            assert!((a - b).abs() <= tol, "{file}: {a} vs {b}");
         }
     }
     let nd = read_dem(&data("geotiff/wog_nodata_tiled.tif")).unwrap();
@@ -401,7 +406,7 @@ fn geotiff_layouts_agree_with_the_ascii_window() {
 }
 
 #[test]
-fn geotiff_with_a_model_transformation_and_pixel_is_point() {
+fn geotiff_model_transformation_places_area_and_point_pixels_and_refuses_rotation() {
     use tiff::encoder::{TiffEncoder, colortype};
     use tiff::tags::Tag;
     let dir = tempfile::tempdir().unwrap();
