@@ -36,8 +36,11 @@ pub struct BenchRow {
 #[derive(Debug, thiserror::Error)]
 #[error("bench {case} with {particles} particles: {message}")]
 pub struct BenchError {
+    /// The benchmark case (`dam_break` or `granular`).
     pub case: &'static str,
+    /// The particle count asked for.
     pub particles: usize,
+    /// What went wrong.
     pub message: String,
 }
 

@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! # talus
 //!
 //! Smoothed Particle Hydrodynamics for dry granular flows (dense snow avalanches, granular

@@ -104,7 +104,9 @@ impl From<RunError> for CliError {
 impl From<ReportError> for CliError {
     fn from(e: ReportError) -> Self {
         match e {
-            ReportError::Read { .. } | ReportError::Malformed { .. } => Self::Input(e.into()),
+            ReportError::Read { .. }
+            | ReportError::Malformed { .. }
+            | ReportError::Summary { .. } => Self::Input(e.into()),
             ReportError::Output(_) => Self::Output(e.into()),
         }
     }

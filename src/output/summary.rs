@@ -26,6 +26,9 @@ pub struct Summary {
     pub talus_version: String,
     /// The scenario file.
     pub scenario: String,
+    /// SHA-256 of the run directory's `scenario.resolved.toml` (hex): which scenario, with every
+    /// default filled in, made this result.
+    pub scenario_sha256: String,
     /// Its title.
     pub title: String,
     /// `completed` or `failed`.
@@ -322,6 +325,7 @@ pub(crate) mod tests {
         Summary {
             talus_version: "0.1.0".into(),
             scenario: "scenarios/flume.toml".into(),
+            scenario_sha256: "0".repeat(64),
             title: "A flume".into(),
             status: "failed".into(),
             stop_reason: "stopped by a guard: a particle left".into(),

@@ -19,13 +19,16 @@ pub(super) struct RunDirectory {
     snapshot_every: u32,
     /// Whether the state at the last output time has no snapshot yet.
     snapshot_pending: bool,
+    /// SHA-256 of `scenario.resolved.toml` as written (hex).
+    scenario_sha256: String,
 }
 
 impl RunDirectory {
     /// Creates the directory (when missing) and writes the resolved scenario.
     pub fn create(path: &Path, scenario: &Scenario, source: &Path) -> Result<Self, OutputError> {
         std::fs::create_dir_all(path).map_err(OutputError::at(path))?;
-        resolved::write(&path.join("scenario.resolved.toml"), scenario, source)?;
+        let scenario_sha256 =
+            resolved::write(&path.join("scenario.resolved.toml"), scenario, source)?;
         let snapshot_every = scenario.output.snapshot_every;
         let snapshots = if snapshot_every > 0 {
             Some(SnapshotWriter::new(path)?)
@@ -37,7 +40,13 @@ impl RunDirectory {
             snapshots,
             snapshot_every,
             snapshot_pending: false,
+            scenario_sha256,
         })
+    }
+
+    /// SHA-256 of the resolved scenario it holds (hex).
+    pub fn scenario_sha256(&self) -> &str {
+        &self.scenario_sha256
     }
 
     /// Where it is.

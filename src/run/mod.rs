@@ -146,6 +146,7 @@ fn run_in_pool(
     let summary = summary(Ending {
         scenario: &scenario,
         source: &source,
+        scenario_sha256: dir.scenario_sha256(),
         solver: &solver,
         derived,
         release_top,

@@ -15,6 +15,8 @@ use crate::sph::{Solver, SolverError};
 pub(super) struct Ending<'a> {
     pub scenario: &'a Scenario,
     pub source: &'a Path,
+    /// SHA-256 of `scenario.resolved.toml` (hex).
+    pub scenario_sha256: &'a str,
     pub solver: &'a Solver,
     pub derived: DerivedNumerics,
     /// Highest point of the release (s, z) (m).
@@ -37,6 +39,7 @@ pub(super) fn summary(end: Ending) -> Summary {
     Summary {
         talus_version: env!("CARGO_PKG_VERSION").into(),
         scenario: end.source.display().to_string(),
+        scenario_sha256: end.scenario_sha256.to_string(),
         title: scenario.title.clone(),
         status: if end.failure.is_some() {
             "failed"

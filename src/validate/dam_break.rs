@@ -55,7 +55,8 @@ impl Validator {
                 reference: format!("Martin & Moyce (1952): {z_ref}"),
                 result: format!("{z:.3}"),
                 difference: format!("{:+.1} %", 100.0 * rel),
-                band: "0 … +20 % (the instantly released inviscid model leads the experiment)".into(),
+                band: "0 … +20 % (the instantly released inviscid model leads the experiment)"
+                    .into(),
                 pass: Some((0.0..0.20).contains(&rel)),
                 options: "inviscid water with tension, α = 0.01, Δx = a/20, c = 20 m/s".into(),
             });

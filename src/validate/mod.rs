@@ -21,7 +21,7 @@
 //!   Figs. 6–7 in `profile_pressure.rs`; window profiles in `layers.rs`).
 //!
 //! `jobs.rs` runs scenarios (one or several at once); `report.rs` writes the checks and
-//! figures. A new case is a file with its `impl Validator` method, listed in [`cases`].
+//! figures. A new case is a file with its `impl Validator` method, listed in `cases` (below).
 
 use std::path::{Path, PathBuf};
 

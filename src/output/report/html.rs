@@ -73,10 +73,11 @@ fn head(summary: &Summary) -> String {
     );
     let _ = writeln!(
         h,
-        "<h1>talus report: {}</h1>\n<p>talus {} — scenario <code>{}</code>. Status: <b>{}</b> ({}).</p>",
+        "<h1>talus report: {}</h1>\n<p>talus {} — scenario <code>{}</code> (SHA-256 of its resolved form <code>{}</code>). Status: <b>{}</b> ({}).</p>",
         esc(title),
         esc(&summary.talus_version),
         esc(&summary.scenario),
+        esc(&summary.scenario_sha256),
         esc(&summary.status),
         esc(&summary.stop_reason)
     );
