@@ -117,7 +117,7 @@ pub struct Solver {
     rheology: Box<dyn Rheology>,
     walls: Walls,
     wall_model: WallModel,
-    /// tan δ (or ∞ for no slip, NaN for none) of each wall owner.
+    /// The tangential reaction (none, Coulomb at δ, or no slip) of each wall owner.
     wall_friction: Vec<BedFriction>,
     domain: Domain,
     gravity: Vec2,
