@@ -63,7 +63,7 @@ pub enum ConvergeError {
 /// An earlier study drawn on the same axes: its label and its `convergence.csv`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Before {
-    /// Label of its series, e.g. "before 0d33ebe".
+    /// Label of its series, e.g. "before the change".
     pub label: String,
     /// Its `convergence.csv`.
     pub csv: PathBuf,

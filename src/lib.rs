@@ -16,19 +16,23 @@
 //!   wall segments with their binned index and exact distance queries.
 //! - [`sph`]: kernel (Eq. 1), neighbour cells, particles (structure of arrays), equation of
 //!   state (Eq. 15), rheologies behind one trait (Eqs. 9–12), wall forces (Eqs. 16, 21), time
-//!   step, the inflow buffer and the step loop (Eqs. 4–8).
+//!   step, the inflow buffer, and the solver split by the stages of a step (`sph::solver`:
+//!   cell list, velocity-gradient pass, force pass (Eqs. 4–8), integration, guards).
 //! - [`measure`]: what is read off the particles (front, speeds, energy, mass balance, loads on
 //!   structures, the approaching flow at a probe, dead zones, velocity profiles). It never
 //!   changes the solver.
 //! - [`output`]: one module per file format (CSV time series and tables, summary JSON, VTK
 //!   snapshots, resolved scenario, profile CSV and SVG, plots as SVG and PNG in the shipped
 //!   font, the HTML report).
-//! - [`run`]: drives a scenario from start to end and writes the run directory.
+//! - [`run`]: drives a scenario from start to end (its stop conditions as a type) and writes
+//!   the run directory.
 //! - [`bench`](mod@bench): solver throughput at several sizes and thread counts (`talus bench`).
 //! - [`converge`]: one scenario at successive spacings, each result's estimated error against
 //!   the run's cost (`talus converge`).
 //! - [`validate`]: the verification and validation cases against their references
 //!   (`talus validate`).
+//!
+//! The model equation by equation, the scenario reference and the outputs are in `docs/`.
 //!
 //! ## Units and axes
 //!

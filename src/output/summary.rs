@@ -287,6 +287,7 @@ pub(crate) mod tests {
     /// A summary with every optional part present once and absent once, and numbers that
     /// are not finite.
     pub(crate) fn sample() -> Summary {
+        // Long: one literal of every field of the summary.
         let assessment = Assessment {
             s_m: 1.6,
             height_m: 0.01,
