@@ -21,3 +21,9 @@ pub fn vec2(x: Real, z: Real) -> Vec2 {
 pub fn deg(angle_deg: Real) -> Real {
     angle_deg.to_radians()
 }
+
+/// Reads a number that JSON may hold as `null`: serde_json writes a non-finite number (an
+/// inviscid material's infinite viscous limit, an undefined k) as `null`, read back as NaN.
+pub fn real_from_json<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Real, D::Error> {
+    Ok(<Option<Real> as serde::Deserialize>::deserialize(d)?.unwrap_or(Real::NAN))
+}

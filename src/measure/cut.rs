@@ -35,7 +35,7 @@ pub struct CutInfluence {
     pub outflow_at_kept_end: u64,
     /// Chainage a dead zone must stay downstream of (m): a kernel support below the kept
     /// start, or below the inlet buffer's downstream end when an inflow feeds the scene.
-    #[serde(deserialize_with = "crate::output::summary::real")]
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub dead_zone_limit_m: Real,
     /// The most upstream chainage any structure's dead zone reached over the run (m); absent
     /// without a dead zone.

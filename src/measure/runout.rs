@@ -26,22 +26,22 @@ pub struct Runout {
     /// How runout is defined.
     pub definition: String,
     /// Runout chainage (m).
-    #[serde(deserialize_with = "crate::output::summary::real")]
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub runout_s_m: Real,
     /// Time the runout was reached (s).
-    #[serde(deserialize_with = "crate::output::summary::real")]
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub runout_time_s: Real,
     /// Ground elevation at the runout (m).
-    #[serde(deserialize_with = "crate::output::summary::real")]
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub runout_z_m: Real,
     /// Highest point of the release (m).
-    #[serde(deserialize_with = "crate::output::summary::real")]
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub release_top_s_m: Real,
     /// Elevation of the highest point of the release (m).
-    #[serde(deserialize_with = "crate::output::summary::real")]
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub release_top_z_m: Real,
     /// Travel angle α (degrees): tan α = Δz/Δs from the top of the release to the runout.
-    #[serde(deserialize_with = "crate::output::summary::real")]
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub travel_angle_deg: Real,
 }
 

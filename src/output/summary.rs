@@ -5,11 +5,9 @@
 //! other. Unknown fields are errors. JSON has no NaN or infinity: serde_json writes them as
 //! `null`, and a number read as `null` is NaN.
 
-mod derived;
-
 use std::path::Path;
 
-use serde::{Deserialize, Deserializer, Serialize};
+use serde::{Deserialize, Serialize};
 
 use super::OutputError;
 use crate::math::Real;
@@ -65,7 +63,6 @@ pub struct Summary {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub terrain_cut: Option<CutInfluence>,
     /// Derived numerics at the start.
-    #[serde(deserialize_with = "derived::read")]
     pub derived: DerivedNumerics,
     /// Machine-dependent figures of the run.
     pub run: RunInfo,
@@ -274,9 +271,9 @@ impl Summary {
 
 /// Reads a number of the summary; `null`, which serde_json writes for NaN and ±∞, reads as
 /// NaN.
-pub(crate) fn real<'de, D: Deserializer<'de>>(d: D) -> Result<Real, D::Error> {
-    Ok(Option::<Real>::deserialize(d)?.unwrap_or(Real::NAN))
-}
+/// Reads a number of the summary: `null`, which serde_json writes for NaN and ±∞, reads as
+/// NaN.
+pub(crate) use crate::math::real_from_json as real;
 
 #[cfg(test)]
 pub(crate) mod tests {

@@ -1,18 +1,22 @@
 //! The time-step limits.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::math::Real;
 use crate::sph::params::Numerics;
 
 /// The three stability limits of an explicit weakly compressible SPH step (s).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TimeStepLimits {
     /// Acoustic (CFL) limit C h/(c + |u|max).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub acoustic: Real,
     /// Force limit C √(h/|a|max).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub force: Real,
     /// Viscous limit C h²/νmax, ν = ζ/ρ; infinite for an inviscid material.
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub viscous: Real,
 }
 

@@ -1,7 +1,7 @@
 //! The inlet: an inflow's buffer on one straight segment of the profile, clear of the
 //! structures.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::{Site, Source};
 use crate::math::{Real, Vec2};
@@ -10,21 +10,28 @@ use crate::scenario::schema::Scenario;
 use crate::sph::inflow::Inflow;
 
 /// The inlet as built.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct InflowDerived {
     /// Mass flow rate per metre of width, as built (kg/(s·m)).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub mass_rate_kg_per_s_m: Real,
     /// Stream depth at the inlet, normal to the bed: whole particle rows (m).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub depth_m: Real,
     /// Particle rows across the depth.
     pub rows: usize,
     /// Speed along the bed in the inlet buffer, q/(ρ₀ depth) (m/s).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub speed_m_s: Real,
     /// Chainage of the buffer's upstream edge (m).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub s_m: Real,
     /// Buffer length along the bed (m).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub buffer_length_m: Real,
     /// Chainage of the buffer's downstream edge, where injected particles become free (m).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub s_end_m: Real,
 }
 

@@ -7,7 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::ScenarioError;
 use super::schema::Scenario;
@@ -32,13 +32,17 @@ pub use terrain::{DemProfile, TerrainCut};
 pub use walls::{DOWNSTREAM_END_WALL, UPSTREAM_END_WALL};
 
 /// Derived numbers shown at the start of a run and kept in its summary.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DerivedNumerics {
     /// Smoothing length h (m).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub h_m: Real,
     /// Kernel support 2h (m).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub support_m: Real,
     /// Mass of a particle, ρ₀ Δx² (kg per m of width).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub particle_mass_kg_per_m: Real,
     /// Number of particles at the start.
     pub particles: usize,
@@ -48,13 +52,13 @@ pub struct DerivedNumerics {
     /// Wall segments after clipping.
     pub wall_segments: usize,
     /// How the profile was made from a DEM and a path, when it was.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dem_profile: Option<DemProfile>,
     /// The inlet, when an inflow feeds the scene.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub inflow: Option<InflowDerived>,
     /// The profile's cut, when `terrain.keep` keeps only part of it.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub terrain_cut: Option<TerrainCut>,
 }
 

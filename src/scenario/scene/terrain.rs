@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::Source;
 use crate::math::Real;
@@ -13,7 +13,8 @@ use crate::terrain::extract::Sample;
 use crate::terrain::profile::Profile;
 
 /// The part of the profile kept by `terrain.keep`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TerrainCut {
     /// Chainage range of the whole profile (m).
     pub profile_m: [Real; 2],
@@ -34,7 +35,8 @@ impl TerrainCut {
 }
 
 /// A profile made from a DEM and a path.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DemProfile {
     /// The DEM file.
     pub dem: String,
@@ -43,14 +45,17 @@ pub struct DemProfile {
     /// Whether the path was flipped to run downhill.
     pub path_reversed: bool,
     /// Sampling spacing (m).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub spacing_m: Real,
     /// Samples taken.
     pub samples: usize,
     /// Segments after simplification.
     pub segments: usize,
     /// Simplification tolerance (m).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub simplify_tolerance_m: Real,
     /// Largest elevation difference the simplification made at a sample (m).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
     pub simplify_max_error_m: Real,
 }
 
