@@ -20,7 +20,7 @@ proptest! {
 }
 
 #[test]
-fn pairs_at_the_radius_plus_or_minus_1e9() {
+fn pairs_1e9_inside_the_radius_are_found_and_1e9_outside_are_not() {
     // Pairs placed at exactly radius ± 1e-9 in many directions and at many offsets within a
     // cell, so that they straddle cell boundaries every way.
     let radius = 0.25;
@@ -131,8 +131,8 @@ proptest! {
 
 #[test]
 fn the_solver_holds_at_most_300_bytes_a_particle() {
-    // Issue 6's bound, on the bench's two cases at 10 000 particles, built and after a few
-    // steps (the cell arrays are sized then). Before the release cloud was shrunk after its
+    // The project's memory bound, on the bench's two cases at 10 000 particles, built and
+    // after a few steps (the cell arrays are sized then). Before the release cloud was shrunk after its
     // pushes and the cell arrays grown snugly, the granular block held 294 B from the lattice
     // and 300.6 B flowing at 20 000 particles.
     for (case, toml) in [

@@ -180,7 +180,7 @@ fn dam_break_front_does_not_depend_on_the_speed_of_sound() {
 }
 
 #[test]
-fn dam_break_front_against_martin_moyce() {
+fn dam_break_front_leads_martin_moyce_by_less_than_20_percent() {
     let a: f64 = 0.1;
     let mut scene = common::scene(talus::validate::DAM_BREAK);
     let t_scale = (2.0 * 9.81 / a).sqrt();
@@ -311,12 +311,25 @@ fn centre_of_mass(solver: &Solver) -> talus::math::Vec2 {
 }
 
 #[test]
-fn granular_block_flows_on_40_degrees() {
+fn granular_block_on_40_degrees_moves_as_a_block_held_back_by_tan_27_degrees() {
+    // On 40° nothing holds the block: it slides on the bed or shears just above it, where
+    // the bed (δ) or the material (φ) gives first, and either passes at most tan 27° of the
+    // normal load. So whatever the block does inside, its centre of mass accelerates at
+    // g (sin θ − cos θ tan 27°) = 2.48 m/s² and travels 1.24 m in 1 s (measured 1.26 m). The
+    // 10 % allows for the start, where the lattice settles and the travel lags by 6 % at
+    // 0.25 s. A bed 20 % less rough moves it 1.51 m (+22 %), a frictionless one 2.5 × as
+    // far; a rougher bed changes little, the block then shearing at φ just above it.
     let mut scene = common::scene(&block_on_slope(40.0));
     let start = centre_of_mass(&scene.solver);
     advance(&mut scene.solver, 1.0, 0.1, &mut Vec::new());
     let travel = (centre_of_mass(&scene.solver) - start).norm();
-    assert!(travel > 20.0 * 0.005, "centre of mass moved {travel} m");
+    let (theta, delta, t) = (40f64.to_radians(), 27f64.to_radians(), 1.0);
+    let block = 0.5 * 9.81 * (theta.sin() - theta.cos() * delta.tan()) * t * t;
+    eprintln!("centre of mass moved {travel:.4} m, a block sliding on the bed {block:.4} m");
+    assert!(
+        ((travel - block) / block).abs() < 0.10,
+        "centre of mass moved {travel} m, a block sliding on the bed {block} m"
+    );
 }
 
 #[test]
@@ -361,27 +374,27 @@ fn column_at_rest_loads_its_wall_with_the_hydrostatic_force() {
         wall.force.x > 0.0 && wall.force.y.abs() < 0.05 * expected,
         "pushes outwards, not up or down"
     );
-    // The pressure along the face grows with depth, ρ₀ g (H − height), and integrates to the
-    // normal force.
-    let integral: f64 = wall.pressure_profile.iter().map(|p| p.1 * 0.005).sum();
-    assert!((integral - wall.normal_force).abs() < 1e-9 * expected);
-    let bottom = wall.pressure_profile[0].1;
-    let middle = wall
+    // The pressure along the face is ρ₀ g (H − z), band by band, within the 5 % of the
+    // particles' own pressure in the hydrostatic test (measured within 1 %). Two bands at
+    // the foot and two under the surface are left out, where the kernel is cut by the bed
+    // or the free surface (the lowest band reads 20 % low, the highest 24 % high). The bands
+    // partition the same pushes as the normal force, so their integral equals it by
+    // construction and is not checked.
+    let dx = 0.005;
+    let inside: Vec<_> = wall
         .pressure_profile
         .iter()
-        .find(|p| (p.0 - 0.0525).abs() < 1e-9)
-        .unwrap();
-    eprintln!(
-        "face pressure: bottom band {bottom:.0} Pa, at {:.4} m {:.0} Pa",
-        middle.0, middle.1
-    );
-    assert!(bottom > middle.1 && middle.1 > 0.0);
-    let hydro = 1000.0 * 9.81 * (h - middle.0);
-    assert!(
-        (middle.1 - hydro).abs() < 0.1 * hydro,
-        "{} vs ρ₀g(H − z) = {hydro}",
-        middle.1
-    );
+        .filter(|(z, _)| *z > 2.0 * dx && *z < h - 2.0 * dx)
+        .collect();
+    // (0.1 m − 4 Δx)/Δx = 16 bands (an empty profile must not pass).
+    assert_eq!(inside.len(), 16, "{:?}", wall.pressure_profile);
+    for (z, p) in inside {
+        let hydro = 1000.0 * 9.81 * (h - z);
+        assert!(
+            (p - hydro).abs() < 0.05 * hydro,
+            "face pressure {p:.1} Pa at {z:.4} m, ρ₀g(H − z) = {hydro:.1} Pa"
+        );
+    }
     let upstream = loads
         .iter()
         .find(|l| l.name == "upstream end wall")
@@ -523,8 +536,12 @@ time = 0.3
         ((loss - expected_loss) / expected_loss).abs() < 0.05,
         "mean speed lost {loss:.4} m/s, μ_w g h t/W = {expected_loss:.4} m/s"
     );
-    // Friction never reverses a velocity.
-    assert!(p.u.iter().all(|u| u.x >= -1e-9));
+    // The formula's premise: every particle still moves downstream, so the walls have
+    // decelerated all of them all along. (The step's clamp that keeps friction from reversing
+    // a velocity acts only below a speed of decel·Δt ≈ 1e-4 m/s, and is not tested here.)
+    let slowest = p.u.iter().map(|u| u.x).fold(f64::INFINITY, f64::min);
+    eprintln!("side walls: slowest particle {slowest:.4} m/s");
+    assert!(slowest > 0.0, "a particle stopped: {slowest} m/s");
 }
 
 /// `numerics.viscous_step = "cap_viscosity"` on the founding paper's model as a Newtonian film

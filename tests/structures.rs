@@ -64,30 +64,27 @@ impl TurnedStream {
         self.rho * self.h * self.v * self.v + 0.5 * self.rho * G * self.h * self.h
     }
 
-    /// Asserts the wall force within the band (10 %) of the momentum balance, and k
-    /// within 10 % of 1 + 1/(2Fr²); returns the force's relative difference.
+    /// Asserts the wall force within 10 % of the momentum balance (the band `talus validate`
+    /// judges this case by); returns the force's relative difference. The load coefficient
+    /// k = (F/h)/(ρv²) against 1 + 1/(2Fr²) is the same ratio divided through by ρhv², so it
+    /// is printed, not asserted a second time.
     fn assert_balanced(&self, what: &str) -> f64 {
         let expected = self.momentum_balance();
         let rel = (self.force - expected) / expected;
+        let froude = self.v / (G * self.h).sqrt();
+        let k = self.force / self.h / (self.rho * self.v * self.v);
         eprintln!(
-            "{what}: F = {:.1} N/m over {:.2}–{:.2} s, ρhv² + ½ρgh² = {expected:.1} N/m ({:+.1} %)",
+            "{what}: F = {:.1} N/m over {:.2}–{:.2} s, ρhv² + ½ρgh² = {expected:.1} N/m ({:+.1} %); k = {k:.3} against 1 + 1/(2Fr²) = {:.3}",
             self.force,
             self.window.0,
             self.window.1,
-            100.0 * rel
+            100.0 * rel,
+            1.0 + 1.0 / (2.0 * froude * froude)
         );
-        // The band: 10 %.
         assert!(
             rel.abs() < 0.10,
             "{what}: F = {:.1} N/m against {expected:.1} N/m",
             self.force
-        );
-        let froude = self.v / (G * self.h).sqrt();
-        let k = self.force / self.h / (self.rho * self.v * self.v);
-        let k_balance = 1.0 + 1.0 / (2.0 * froude * froude);
-        assert!(
-            ((k - k_balance) / k_balance).abs() < 0.10,
-            "{what}: k = {k:.3} against 1 + 1/(2Fr²) = {k_balance:.3}"
         );
         rel
     }
@@ -238,6 +235,9 @@ fn the_inflow_enters_at_its_mass_rate_and_is_counted_in_the_mass_balance() {
     // q Δt, to within one column of particles (rows × ρ₀ Δx²).
     let column = 6.0 * 1000.0 * 0.005 * 0.005;
     let (a, b) = (&series[5], series.last().unwrap());
+    // Over most of the run, so that a rate off by 1 % (0.4 kg/m) exceeds the one column
+    // (0.15 kg/m) allowed: two rows close together would pass at any rate.
+    assert!(b[0] - a[0] >= 0.4, "rows at {} s and {} s", a[0], b[0]);
     let added = b[injected] - a[injected];
     let expected = 90.0 * (b[0] - a[0]);
     assert!(
@@ -271,14 +271,20 @@ fn a_run_ends_once_the_flow_is_steady() {
         .replace("time = 0.5", "time = 5.0\nsteady_window = 0.1");
     let (outcome, _dir) = common::run(&scenario, 2);
     let s = &outcome.summary;
+    eprintln!(
+        "steady stream: ended at {} s ({})",
+        s.end_time_s, s.stop_reason
+    );
     assert!(
         s.stop_reason.starts_with("steady state"),
         "{}",
         s.stop_reason
     );
-    // The front needs 0.6 m / 3 m/s = 0.2 s to leave, then one window of steadiness.
+    // The front needs 0.6 m / 3 m/s = 0.2 s to leave, then one window (0.1 s) of steadiness:
+    // 0.3 s (measured 0.34 s). A second window allows for the stream settling behind its
+    // front; a run still going at 0.4 s waited for more than the window it was given.
     assert!(
-        s.end_time_s > 0.25 && s.end_time_s < 1.0,
+        s.end_time_s > 0.25 && s.end_time_s < 0.2 + 2.0 * 0.1,
         "ended at {} s",
         s.end_time_s
     );
