@@ -14,8 +14,10 @@ use std::path::{Path, PathBuf};
 use crate::math::Real;
 use crate::output::OutputError;
 use crate::output::plot::{Chart, Series};
+use crate::output::report::Table;
 use crate::output::summary::Summary;
 use crate::run::{RunOptions, run_scene};
+use crate::scenario::schema::ReferenceConfig;
 use crate::scenario::{Scenario, Scene};
 
 /// Why a convergence study could not be made.
@@ -142,58 +144,29 @@ pub fn converge(
     threads: usize,
     progress: &mut dyn FnMut(&str, Real),
 ) -> Result<Convergence, ConvergeError> {
-    // Read the earlier studies first: a bad file stops the study before any run.
-    let mut earlier = Vec::new();
-    for b in before {
-        let err = |message: String| ConvergeError::Before {
-            path: b.csv.clone(),
+    // Read the earlier studies and apply every option first: a bad file or option stops the
+    // study before any run.
+    let earlier = read_earlier(before)?;
+    let (base, reference) = read_base(scenario_path)?;
+    let mut variants = vec![("as given".to_string(), base.clone())];
+    for label in options {
+        let mut value = base.clone();
+        apply_override(&mut value, label).map_err(|message| ConvergeError::Option {
+            option: label.clone(),
             message,
-        };
-        let table = crate::output::report::Table::read(&b.csv)
-            .map_err(|e| err(e.to_string()))?
-            .ok_or_else(|| err("no such file".into()))?;
-        for column in ["option", "wall_time_s"] {
-            if table.column(column).is_none() {
-                return Err(err(format!(
-                    "no `{column}` column: not a talus convergence.csv"
-                )));
-            }
-        }
-        earlier.push((b.label.clone(), table));
+        })?;
+        variants.push((label.clone(), value));
     }
-    let text = std::fs::read_to_string(scenario_path).map_err(|e| ConvergeError::Scenario {
-        path: scenario_path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    let base: toml::Value = toml::from_str(&text).map_err(|e| ConvergeError::Scenario {
-        path: scenario_path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    let reference = Scenario::load(scenario_path)
-        .map_err(|e| ConvergeError::Scenario {
-            path: scenario_path.to_path_buf(),
-            message: e.to_string(),
-        })?
-        .reference;
     let mut spacings: Vec<Real> = spacings.to_vec();
     spacings.sort_by(|a, b| b.total_cmp(a));
     std::fs::create_dir_all(dir).map_err(OutputError::at(dir))?;
-    let mut labels = vec!["as given".to_string()];
-    labels.extend(options.iter().cloned());
     let mut levels = Vec::new();
     let mut methods = Vec::new();
     let mut chosen = Vec::new();
-    for (k, label) in labels.iter().enumerate() {
-        let mut value = base.clone();
-        if k > 0 {
-            apply_override(&mut value, label).map_err(|message| ConvergeError::Option {
-                option: label.clone(),
-                message,
-            })?;
-        }
+    for (k, (label, mut value)) in variants.into_iter().enumerate() {
         let mut runs = Vec::new();
         for &dx in &spacings {
-            progress(label, dx);
+            progress(&label, dx);
             set_key(&mut value, "numerics.dx", toml::Value::Float(dx)).map_err(|message| {
                 ConvergeError::Option {
                     option: label.clone(),
@@ -207,7 +180,7 @@ pub fn converge(
                 &run_dir,
                 threads,
                 dx,
-                label,
+                &label,
             )?);
         }
         let (errors, how) = estimate(&spacings, &runs, reference.as_ref());
@@ -215,26 +188,7 @@ pub fn converge(
             methods.push(format!("{label}: {name}: {m}"));
         }
         if let Some(tol) = tolerance {
-            for (r, name) in RESULTS.iter().enumerate() {
-                if errors.iter().all(|e| e[r].is_nan()) {
-                    continue;
-                }
-                let pick = spacings
-                    .iter()
-                    .zip(&errors)
-                    .find(|(_, e)| e[r].is_finite() && e[r] <= tol)
-                    .map(|(dx, _)| *dx);
-                chosen.push(match pick {
-                    Some(dx) => format!(
-                        "{label}: {name}: Δx = {dx} m is the coarsest spacing within {:.1} %",
-                        100.0 * tol
-                    ),
-                    None => format!(
-                        "{label}: {name}: no spacing tried is within {:.1} %",
-                        100.0 * tol
-                    ),
-                });
-            }
+            chosen.extend(coarsest_within(&label, &spacings, &errors, tol));
         }
         for ((dx, s), e) in spacings.iter().zip(runs).zip(errors) {
             levels.push(Level {
@@ -257,6 +211,70 @@ pub fn converge(
     };
     write(&c, &earlier, before, dir, scenario_path)?;
     Ok(c)
+}
+
+/// The earlier studies to draw beside this one, each checked to be a talus convergence.csv.
+fn read_earlier(before: &[Before]) -> Result<Vec<(String, Table)>, ConvergeError> {
+    let mut earlier = Vec::new();
+    for b in before {
+        let err = |message: String| ConvergeError::Before {
+            path: b.csv.clone(),
+            message,
+        };
+        let table = Table::read(&b.csv)
+            .map_err(|e| err(e.to_string()))?
+            .ok_or_else(|| err("no such file".into()))?;
+        for column in ["option", "wall_time_s"] {
+            if table.column(column).is_none() {
+                return Err(err(format!(
+                    "no `{column}` column: not a talus convergence.csv"
+                )));
+            }
+        }
+        earlier.push((b.label.clone(), table));
+    }
+    Ok(earlier)
+}
+
+/// The scenario as a TOML value (to override keys in) and its reference results.
+fn read_base(path: &Path) -> Result<(toml::Value, Option<ReferenceConfig>), ConvergeError> {
+    let err = |message: String| ConvergeError::Scenario {
+        path: path.to_path_buf(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+    let base: toml::Value = toml::from_str(&text).map_err(|e| err(e.to_string()))?;
+    let reference = Scenario::load(path)
+        .map_err(|e| err(e.to_string()))?
+        .reference;
+    Ok((base, reference))
+}
+
+/// For each result with an error estimate, the coarsest spacing whose estimated relative
+/// error is within `tol`, in words.
+fn coarsest_within(label: &str, spacings: &[Real], errors: &[Vec<Real>], tol: Real) -> Vec<String> {
+    let mut chosen = Vec::new();
+    for (r, name) in RESULTS.iter().enumerate() {
+        if errors.iter().all(|e| e[r].is_nan()) {
+            continue;
+        }
+        let pick = spacings
+            .iter()
+            .zip(errors)
+            .find(|(_, e)| e[r].is_finite() && e[r] <= tol)
+            .map(|(dx, _)| *dx);
+        chosen.push(match pick {
+            Some(dx) => format!(
+                "{label}: {name}: Δx = {dx} m is the coarsest spacing within {:.1} %",
+                100.0 * tol
+            ),
+            None => format!(
+                "{label}: {name}: no spacing tried is within {:.1} %",
+                100.0 * tol
+            ),
+        });
+    }
+    chosen
 }
 
 fn run_one(
@@ -338,7 +356,7 @@ pub fn richardson(spacings: &[Real], f: &[Real]) -> (Real, String) {
 fn estimate(
     spacings: &[Real],
     runs: &[Summary],
-    reference: Option<&crate::scenario::schema::ReferenceConfig>,
+    reference: Option<&ReferenceConfig>,
 ) -> (Vec<Vec<Real>>, Vec<String>) {
     let values: Vec<Vec<Real>> = runs
         .iter()
@@ -368,13 +386,21 @@ fn estimate(
     (errors, how)
 }
 
+/// Writes `convergence.csv`, `convergence.md` and the chart into `dir`.
 fn write(
     c: &Convergence,
-    earlier: &[(String, crate::output::report::Table)],
+    earlier: &[(String, Table)],
     before: &[Before],
     dir: &Path,
     scenario: &Path,
 ) -> Result<(), ConvergeError> {
+    write_csv(c, dir, scenario)?;
+    write_md(c, before, dir, scenario)?;
+    write_chart(c, earlier, dir)
+}
+
+/// `convergence.csv`: one row a run, its header saying what each column holds.
+fn write_csv(c: &Convergence, dir: &Path, scenario: &Path) -> Result<(), ConvergeError> {
     let mut csv = format!(
         "# talus convergence study of {}\n# option: the TOML override of the run (`as given`: the scenario); dx_m: particle spacing (m); particles at the start; steps; particle_steps: sum of particles over steps; wall_time_s: the step loop's wall time (s); peak_solver_bytes: largest heap of the solver's particle data and neighbour structure\n# result columns: runout_s_m (m), max_speed_m_s (m/s), peak_pressure_pa (first structure, Pa), dead_zone_max_length_m (first structure, m); error_<result>: estimated relative discretisation error of that result (see convergence.md for how)\n",
         scenario.display()
@@ -409,6 +435,16 @@ fn write(
     }
     let path = dir.join("convergence.csv");
     std::fs::write(&path, csv).map_err(OutputError::at(&path))?;
+    Ok(())
+}
+
+/// `convergence.md`: how each error was estimated, the spacings chosen, the earlier studies.
+fn write_md(
+    c: &Convergence,
+    before: &[Before],
+    dir: &Path,
+    scenario: &Path,
+) -> Result<(), ConvergeError> {
     let mut md = format!(
         "# Convergence of {}\n\nError estimates:\n\n",
         scenario.display()
@@ -431,6 +467,15 @@ fn write(
     md.push_str("\n![error against wall time](convergence.png)\n");
     let path = dir.join("convergence.md");
     std::fs::write(&path, md).map_err(OutputError::at(&path))?;
+    Ok(())
+}
+
+/// The chart of estimated error against wall time, with the earlier studies dashed.
+fn write_chart(
+    c: &Convergence,
+    earlier: &[(String, Table)],
+    dir: &Path,
+) -> Result<(), ConvergeError> {
     // Chart: log10 error against log10 wall time, one series per option and result.
     let mut chart = Chart::new(
         "Estimated error against cost",

@@ -553,32 +553,19 @@ time = 0.3
 #[test]
 fn capped_viscosity_film_flows_as_the_newtonian_film_at_the_step_cap() {
     let (h, dx, theta, rho, g) = (0.01, 0.001, 20f64.to_radians(), 1500.0, 9.81);
-    let length = 20.0 * dx;
-    let mut scene = common::scene(&format!(
-        r#"
-[terrain]
-points = [[0.0, 0.0], [{length}, 0.0]]
-[periodic]
-slope = 20.0
-[material]
-density = {rho}
-rheology = {{ kind = "mohr_coulomb" }}
-[bed]
-friction = {{ kind = "no_slip" }}
-[numerics]
-dx = {dx}
-sound_speed = 15.0
-gradient_correction = true
-artificial_viscosity = {{ alpha = 0.0 }}
-viscous_step = "cap_viscosity"
-[[release]]
-s_start = 0.0
-s_end = {length}
-thickness = {h}
-[end]
-time = 0.06
-"#
-    ));
+    let strip = talus::validate::PeriodicStrip {
+        title: "the paper's model as a film at the step cap",
+        slope_deg: 20.0,
+        rho,
+        rheology: r#"{ kind = "mohr_coulomb" }"#,
+        dx,
+        h,
+        time: 0.06,
+        interval: 0.06,
+        numerics: "viscous_step = \"cap_viscosity\"\n",
+    };
+    let length = strip.length();
+    let mut scene = common::scene(&strip.toml());
     let solver = &mut scene.solver;
     let limit_step = solver.initial_limits();
     let mut records = Vec::new();

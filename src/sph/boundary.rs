@@ -3,7 +3,7 @@
 use crate::math::{Real, Vec2};
 use crate::sph::kernel::CubicSpline;
 use crate::sph::params::{LennardJones, WallForce};
-use crate::terrain::walls::Walls;
+use crate::terrain::walls::{Segment, Walls};
 
 /// The geometry of the walls around one particle, found once per step; the wall force then
 /// follows from the particle's pressure in closed form.
@@ -139,31 +139,7 @@ impl WallModel {
                 };
             }
             if self.force == WallForce::VirtualLattice && dn > 0.0 {
-                // Rows of virtual particles continue the lattice behind the wall, at depths
-                // (k + ½)Δx. Along a row, with t the coordinate from the foot of the
-                // perpendicular and D the row's distance: ∇ₐW = F (D n − t t̂), F = W'(r)/r.
-                let (g_n, g_t) = (g.dot(&seg.n), g.dot(&seg.t));
-                let (t0, t1) = (-tp - seg.extend[0], seg.len - tp + seg.extend[1]);
-                let mut depth = 0.5 * dx;
-                while dn + depth < support {
-                    let d_row = dn + depth;
-                    let (i0, i2) = kernel.row_moments(d_row, t0, t1);
-                    let (w0, w1) = (
-                        kernel.w((d_row * d_row + t0 * t0).sqrt()),
-                        kernel.w((d_row * d_row + t1 * t1).sqrt()),
-                    );
-                    // Δx ∫ ∇ₐW dt and Δx ∫ t ∇ₐW dt.
-                    let grad = (seg.n * (d_row * i0) + seg.t * (w0 - w1)) * dx;
-                    let grad_t = (seg.n * (d_row * (w1 - w0)) - seg.t * i2) * dx;
-                    out.lattice += grad;
-                    // Pᵦ − Pₐ = ρ g·(y − xₐ), g·(y − xₐ) = −D (g·n) + t (g·t)
-                    out.lattice_hydrostatic += grad * (-d_row * g_n);
-                    out.lattice_hydrostatic_along += grad_t * g_t;
-                    let w_row = dx * kernel.line_integral(d_row, t0, t1);
-                    out.virtual_fraction += w_row;
-                    out.virtual_head += w_row * (-d_row * g_n);
-                    depth += dx;
-                }
+                self.add_lattice_rows(kernel, seg, tp, dn, g, &mut out);
             }
             if dist < dx && n_contacts < MAX_CONTACTS {
                 let normal = if dist > 1e-12 * dx {
@@ -191,6 +167,47 @@ impl WallModel {
             }
         }
         out
+    }
+
+    /// Rows of virtual particles behind segment `seg` (the virtual-lattice wall force): their
+    /// kernel-gradient sums, hydrostatic parts and kernel fraction, added to `out`. `tp` and
+    /// `dn` are the particle's coordinates along the segment and from it (m).
+    #[inline(always)]
+    fn add_lattice_rows(
+        &self,
+        kernel: &CubicSpline,
+        seg: &Segment,
+        tp: Real,
+        dn: Real,
+        g: Vec2,
+        out: &mut WallContact,
+    ) {
+        let (support, dx) = (kernel.support(), self.dx);
+        // Rows of virtual particles continue the lattice behind the wall, at depths
+        // (k + ½)Δx. Along a row, with t the coordinate from the foot of the
+        // perpendicular and D the row's distance: ∇ₐW = F (D n − t t̂), F = W'(r)/r.
+        let (g_n, g_t) = (g.dot(&seg.n), g.dot(&seg.t));
+        let (t0, t1) = (-tp - seg.extend[0], seg.len - tp + seg.extend[1]);
+        let mut depth = 0.5 * dx;
+        while dn + depth < support {
+            let d_row = dn + depth;
+            let (i0, i2) = kernel.row_moments(d_row, t0, t1);
+            let (w0, w1) = (
+                kernel.w((d_row * d_row + t0 * t0).sqrt()),
+                kernel.w((d_row * d_row + t1 * t1).sqrt()),
+            );
+            // Δx ∫ ∇ₐW dt and Δx ∫ t ∇ₐW dt.
+            let grad = (seg.n * (d_row * i0) + seg.t * (w0 - w1)) * dx;
+            let grad_t = (seg.n * (d_row * (w1 - w0)) - seg.t * i2) * dx;
+            out.lattice += grad;
+            // Pᵦ − Pₐ = ρ g·(y − xₐ), g·(y − xₐ) = −D (g·n) + t (g·t)
+            out.lattice_hydrostatic += grad * (-d_row * g_n);
+            out.lattice_hydrostatic_along += grad_t * g_t;
+            let w_row = dx * kernel.line_integral(d_row, t0, t1);
+            out.virtual_fraction += w_row;
+            out.virtual_head += w_row * (-d_row * g_n);
+            depth += dx;
+        }
     }
 
     /// The wall acceleration (m/s²) on a particle with this wall geometry, velocity `u`

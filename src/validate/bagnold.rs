@@ -88,6 +88,7 @@ impl Bagnold {
             h: self.h,
             time: if from_rest { 12.0 } else { 4.0 },
             interval: 0.1,
+            numerics: "",
         }
         .toml()
     }

@@ -40,6 +40,7 @@ mod strip;
 pub use dam_break::{DAM_BREAK, MARTIN_MOYCE};
 pub use flume::FlumeNumerics;
 pub use stream_on_wall::STREAM_ON_TALL_WALL;
+pub use strip::PeriodicStrip;
 
 /// One compared quantity.
 #[derive(Clone, Debug, PartialEq)]

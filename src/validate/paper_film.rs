@@ -121,6 +121,7 @@ impl<'a> Film<'a> {
             h: self.h,
             time,
             interval: time / 10.0,
+            numerics: "",
         };
         (strip.toml(), strip.length())
     }

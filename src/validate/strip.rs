@@ -8,33 +8,36 @@ use crate::math::Real;
 /// dissipates, and Monaghan's term adds a shear stress of about α c h ρ γ̇/8, of the order of
 /// μ(I) P near the free surface where P → 0 (Bagnold at h/10 from rest, steady at 12 s: RMS
 /// 7.7 % with the paper's α = 0.01, 5.0 % with α = 0), and 7 % of the paper's ζ¹_max.
-pub(super) struct PeriodicStrip<'a> {
+pub struct PeriodicStrip<'a> {
     /// The scenario's title.
-    pub(super) title: &'a str,
+    pub title: &'a str,
     /// Slope (degrees).
-    pub(super) slope_deg: Real,
+    pub slope_deg: Real,
     /// Density ρ₀ (kg/m³).
-    pub(super) rho: Real,
+    pub rho: Real,
     /// The `material.rheology` table, inline.
-    pub(super) rheology: &'a str,
+    pub rheology: &'a str,
     /// Particle spacing (m).
-    pub(super) dx: Real,
+    pub dx: Real,
     /// Layer depth (m).
-    pub(super) h: Real,
+    pub h: Real,
     /// End time (s).
-    pub(super) time: Real,
+    pub time: Real,
     /// Output interval (s).
-    pub(super) interval: Real,
+    pub interval: Real,
+    /// Further `[numerics]` lines (TOML, each ending in a newline); empty for the validation
+    /// cases.
+    pub numerics: &'a str,
 }
 
 impl PeriodicStrip<'_> {
     /// Length of the strip (m).
-    pub(super) fn length(&self) -> Real {
+    pub fn length(&self) -> Real {
         20.0 * self.dx
     }
 
     /// The strip's scenario (TOML).
-    pub(super) fn toml(&self) -> String {
+    pub fn toml(&self) -> String {
         let Self {
             title,
             slope_deg,
@@ -44,6 +47,7 @@ impl PeriodicStrip<'_> {
             h,
             time,
             interval,
+            numerics,
         } = self;
         let length = self.length();
         format!(
@@ -62,7 +66,7 @@ dx = {dx}
 sound_speed = 15.0
 gradient_correction = true
 artificial_viscosity = {{ alpha = 0.0 }}
-[[release]]
+{numerics}[[release]]
 s_start = 0.0
 s_end = {length}
 thickness = {h}

@@ -132,24 +132,16 @@ impl Pressure {
 
     /// The row of Fig. 7 under `model`.
     fn row(&self, model: FlumeModel, options: &str) -> Check {
-        let Self {
-            t_peak,
-            peak,
-            arrival,
-            impact,
-            se_i,
-            mean,
-            se_p,
-            se,
-        } = *self;
         let [w0, w1] = model.window();
+        let (impact, mean, se) = (self.impact, self.mean, self.se);
         let which = model.which();
         Check {
             case: "flume_options".into(),
             quantity: format!("1 cm weir{which}: maximum face pressure against time (Fig. 7)"),
             reference: "the paper: a peak (≈ 250 Pa), then a lower plateau".into(),
             result: format!(
-                "stream arrives {arrival:.2} s; peak {peak:.0} Pa at {t_peak:.2} s; mean over the first {IMPACT_WINDOW} s {impact:.0} ± {se_i:.0} Pa, over the plateau {w0}–{w1} s {mean:.0} ± {se_p:.0} Pa (± standard errors)"
+                "stream arrives {:.2} s; peak {:.0} Pa at {:.2} s; mean over the first {IMPACT_WINDOW} s {impact:.0} ± {:.0} Pa, over the plateau {w0}–{w1} s {mean:.0} ± {:.0} Pa (± standard errors)",
+                self.arrival, self.peak, self.t_peak, self.se_i, self.se_p
             ),
             difference: format!(
                 "impact {:+.1} standard errors above the plateau",
