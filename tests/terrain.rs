@@ -305,7 +305,7 @@ spacing = 2.5
 density = 200.0
 rheology = {{ kind = "mohr_coulomb" }}
 [numerics]
-dx = 1.0
+dx = 0.5
 sound_speed = 400.0
 [[release]]
 polygon = "{d}/avaAlr_vectors.geojson"

@@ -46,7 +46,7 @@ pub struct BenchArgs {
     )]
     pub sizes: Vec<usize>,
     /// Thread counts, comma-separated; 0 uses all cores.
-    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    #[arg(long, value_delimiter = ',', default_value = "1,2", value_parser = super::threads)]
     pub threads: Vec<usize>,
     /// Steps per timed batch.
     #[arg(long, default_value_t = 20, value_parser = super::at_least_one)]

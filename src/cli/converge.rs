@@ -37,7 +37,7 @@ pub struct ConvergeArgs {
     #[arg(short, long)]
     pub out: Option<PathBuf>,
     /// Worker threads of each run; 0 uses all cores.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::threads)]
     pub threads: usize,
 }
 

@@ -42,3 +42,23 @@ pub fn at_least_one(value: &str) -> Result<usize, String> {
         Err(e) => Err(e.to_string()),
     }
 }
+
+/// Most worker threads per core: more only adds switching and, past a few thousand, a stack
+/// each (2 MB of address space) until the process cannot start them.
+pub const THREADS_PER_CORE: usize = 4;
+
+/// A clap value parser: a thread count, 0 (all cores) up to [`THREADS_PER_CORE`] per core of
+/// this machine.
+pub fn threads(value: &str) -> Result<usize, String> {
+    let n: usize = value
+        .parse()
+        .map_err(|e: std::num::ParseIntError| e.to_string())?;
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let most = THREADS_PER_CORE * cores;
+    if n > most {
+        return Err(format!(
+            "{n} threads on a machine of {cores} cores: at most {most} ({THREADS_PER_CORE} a core); 0 uses all cores"
+        ));
+    }
+    Ok(n)
+}

@@ -23,7 +23,7 @@ pub struct RunArgs {
     #[arg(short, long)]
     pub out: Option<PathBuf>,
     /// Worker threads; 0 uses all cores.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::threads)]
     pub threads: usize,
     /// No start-up report, progress bar or closing summary; errors are still printed.
     #[arg(short, long)]
@@ -117,6 +117,14 @@ fn say_start(scenario: &Path, d: &DerivedNumerics, out_dir: &Path) {
         "  time-step limits at start: acoustic {:.3e} s, force {:.3e} s, viscous {:.3e} s",
         l.acoustic, l.force, l.viscous
     );
+    eprintln!(
+        "  cost: at least {} steps (end time over the first step), {:.2e} particle-steps",
+        d.estimated_steps,
+        d.estimated_steps as f64 * d.particles as f64
+    );
+    for w in &d.warnings {
+        eprintln!("  warning: {w}");
+    }
     if let Some(p) = &d.dem_profile {
         eprintln!(
             "  terrain: {} along {}{}: {} samples every {} m, simplified to {} segments (tolerance {} m, largest elevation error {:.4} m)",

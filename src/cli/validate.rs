@@ -49,7 +49,7 @@ pub struct ValidateArgs {
     #[arg(short, long)]
     pub out: Option<PathBuf>,
     /// Worker threads in all, shared by the `--jobs`; 0 uses all cores.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::threads)]
     pub threads: usize,
     /// Only this case of the set (repeat for several), e.g. `flume_weirs`. The quick set:
     /// bagnold, paper_film, dam_break, stream_on_wall; the full set adds flume_slopes,

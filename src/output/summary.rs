@@ -387,6 +387,7 @@ pub(crate) mod tests {
                     viscous: Real::INFINITY,
                 },
                 wall_segments: 12,
+                estimated_steps: 1250,
                 dem_profile: Some(DemProfile {
                     dem: "terrain/dem.asc".into(),
                     path: "terrain/path.geojson".into(),
@@ -410,6 +411,7 @@ pub(crate) mod tests {
                     profile_m: [0.0, 2.0],
                     kept_m: [0.5, 2.0],
                 }),
+                warnings: vec!["release[1]: 2 particles through the 1 m depth".into()],
             },
             run: RunInfo {
                 wall_time_s: 61.5,

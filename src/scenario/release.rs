@@ -5,6 +5,23 @@ use crate::sph::eos::LinearEos;
 use crate::sph::particles::Particles;
 use crate::terrain::profile::Profile;
 
+/// The columns along the bed and the layers through the depth of a block from `s_start` to
+/// `s_end` (m), `thickness` (m) deep at spacing `dx` (m): each at least one. As reals, so that
+/// an absurd spacing gives an absurd count rather than an overflow.
+pub fn block_size(
+    profile: &Profile,
+    s_start: Real,
+    s_end: Real,
+    thickness: Real,
+    dx: Real,
+) -> (Real, Real) {
+    let length = profile.ground_length_to(s_end) - profile.ground_length_to(s_start);
+    (
+        (length / dx).round().max(1.0),
+        (thickness / dx).round().max(1.0),
+    )
+}
+
 /// Fills the ground between chainages `s_start` and `s_end` with a layer `thickness` thick
 /// (normal to the bed), in columns about `dx` apart along the ground and layers about `dx`
 /// apart along the local bed normal. Each particle carries the mass of its cell
@@ -23,8 +40,8 @@ pub fn fill_block(
 ) {
     let l0 = profile.ground_length_to(s_start);
     let l1 = profile.ground_length_to(s_end);
-    let columns = ((l1 - l0) / dx).round().max(1.0) as usize;
-    let layers = (thickness / dx).round().max(1.0) as usize;
+    let (columns, layers) = block_size(profile, s_start, s_end, thickness, dx);
+    let (columns, layers) = (columns as usize, layers as usize);
     let ds = (l1 - l0) / columns as Real;
     let dn = thickness / layers as Real;
     let mass = eos.rho0 * ds * dn;

@@ -232,6 +232,15 @@ impl Numerics {
                 return Err(format!("numerics.{key} must be a positive number, got {v}"));
             }
         }
+        // Fewer than about 1 h/Δx leaves a particle a handful of neighbours and the kernel sums
+        // far from their continuous values; beyond 3 each particle has hundreds and the wall
+        // model's lattice rows no longer fit the support.
+        if !(1.0..=3.0).contains(&self.h_factor) {
+            return Err(format!(
+                "numerics.h_factor must be in [1, 3] (h/Δx; 1.2 to 1.5 is usual), got {}",
+                self.h_factor
+            ));
+        }
         // The wall guard relies on a step's travel staying below the kernel support (see
         // `Solver::integrate`): C_cfl h + C_force² h < 2h with room to spare.
         for (key, v) in [("cfl", self.cfl), ("force_factor", self.force_factor)] {
@@ -291,6 +300,27 @@ pub struct GuardLimits {
     /// end of the profile is expected and only counted. Default 0.001.
     #[serde(default = "default_escape")]
     pub max_escaped_fraction: Real,
+    /// Most time steps a run may take. The scene is refused before it runs when the end time
+    /// over its first step, `end.time`/Δt₀, already exceeds it (a density or a viscous factor
+    /// off by orders of magnitude makes steps of 1e-30 s), and a run stops when it takes
+    /// more. Default 100 000 000 (about a day at 10 000 particles on two cores).
+    #[serde(default = "default_max_steps")]
+    pub max_steps: u64,
+    /// Smallest admissible time step as a fraction of the first step Δt₀ (fraction). A step
+    /// a thousand times below Δt₀ means speeds a thousand times the sound speed or
+    /// accelerations a million times gravity: the state has blown up, and the run stops with
+    /// the limit that bound and the particle that set it. Default 0.001.
+    #[serde(default = "default_min_step_ratio")]
+    pub min_step_ratio: Real,
+    /// Most particles a scene may place: the release blocks, and the inlet over its feeding
+    /// time, estimated before any is allocated. Default 5 000 000 (about 2.5 GB of solver
+    /// state at the measured 500 bytes a particle).
+    #[serde(default = "default_max_particles")]
+    pub max_particles: u64,
+    /// Most output times a run may write, `end.time`/`output.interval` (a row of every table
+    /// at each). Default 1 000 000.
+    #[serde(default = "default_max_output_times")]
+    pub max_output_times: u64,
 }
 
 fn default_density_band() -> Real {
@@ -299,12 +329,28 @@ fn default_density_band() -> Real {
 fn default_escape() -> Real {
     0.001
 }
+fn default_max_steps() -> u64 {
+    100_000_000
+}
+fn default_min_step_ratio() -> Real {
+    0.001
+}
+fn default_max_particles() -> u64 {
+    5_000_000
+}
+fn default_max_output_times() -> u64 {
+    1_000_000
+}
 
 impl Default for GuardLimits {
     fn default() -> Self {
         Self {
             max_density_deviation: default_density_band(),
             max_escaped_fraction: default_escape(),
+            max_steps: default_max_steps(),
+            min_step_ratio: default_min_step_ratio(),
+            max_particles: default_max_particles(),
+            max_output_times: default_max_output_times(),
         }
     }
 }
@@ -323,6 +369,21 @@ impl GuardLimits {
                 "guards.max_escaped_fraction must be in [0, 1], got {}",
                 self.max_escaped_fraction
             ));
+        }
+        if !(self.min_step_ratio > 0.0 && self.min_step_ratio < 1.0) {
+            return Err(format!(
+                "guards.min_step_ratio must be in (0, 1), got {}",
+                self.min_step_ratio
+            ));
+        }
+        for (key, v) in [
+            ("max_steps", self.max_steps),
+            ("max_particles", self.max_particles),
+            ("max_output_times", self.max_output_times),
+        ] {
+            if v == 0 {
+                return Err(format!("guards.{key} must be at least 1, got 0"));
+            }
         }
         Ok(())
     }

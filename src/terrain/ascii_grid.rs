@@ -20,6 +20,16 @@ pub fn read(path: &Path) -> Result<Grid, TerrainError> {
     parse(&text, &origin)
 }
 
+/// The header of an ESRI ASCII grid, each origin with true when corner-registered.
+struct Header {
+    ncols: usize,
+    nrows: usize,
+    cell: Real,
+    nodata: Option<Real>,
+    x: (Real, bool),
+    y: (Real, bool),
+}
+
 /// Parses ESRI ASCII grid text; `origin` names it in messages.
 pub fn parse(text: &str, origin: &str) -> Result<Grid, TerrainError> {
     let err = |line: usize, message: String| TerrainError::Csv {
@@ -28,10 +38,75 @@ pub fn parse(text: &str, origin: &str) -> Result<Grid, TerrainError> {
         message,
     };
     let mut lines = text.lines().enumerate().peekable();
+    let h = parse_header(&mut lines, &err)?;
+    let (ncols, nrows) = (h.ncols, h.nrows);
+    // A header with absurd sizes must not allocate before the body proves it: each value takes
+    // at least two bytes (a digit and a separator), so the text bounds how many there can be.
+    let room = text.len() / 2 + 1;
+    if ncols
+        .checked_mul(nrows)
+        .is_none_or(|n| n > 400_000_000 || n > room)
+    {
+        return Err(err(
+            1,
+            format!(
+                "the header's ncols × nrows = {ncols} × {nrows} cells do not fit: the file holds at most {room} values and this reader takes at most 4e8"
+            ),
+        ));
+    }
+    let mut z = vec![Real::NAN; ncols * nrows];
+    let mut count = 0usize;
+    let mut last_line = 0;
+    for (k, line) in lines {
+        for tok in line.split_whitespace() {
+            let v: Real = tok
+                .parse()
+                .map_err(|_| err(k + 1, format!("expected a number, found `{tok}`")))?;
+            if count >= ncols * nrows {
+                return Err(err(
+                    k + 1,
+                    format!("more than nrows × ncols = {} values", ncols * nrows),
+                ));
+            }
+            // Rows come from the north; the grid stores them from the south.
+            let (row_from_north, col) = (count / ncols, count % ncols);
+            let row = nrows - 1 - row_from_north;
+            z[row * ncols + col] = if Some(v) == h.nodata { Real::NAN } else { v };
+            count += 1;
+        }
+        last_line = k + 1;
+    }
+    if count != ncols * nrows {
+        return Err(err(
+            last_line,
+            format!(
+                "truncated: expected nrows × ncols = {nrows} × {ncols} = {} values, found {count} (row {} of {nrows} is incomplete)",
+                ncols * nrows,
+                count / ncols + 1
+            ),
+        ));
+    }
+    let half = 0.5 * h.cell;
+    let ((xv, xcorner), (yv, ycorner)) = (h.x, h.y);
+    Ok(Grid {
+        x0: if xcorner { xv + half } else { xv },
+        y0: if ycorner { yv + half } else { yv },
+        cell: h.cell,
+        cols: ncols,
+        rows: nrows,
+        z,
+        epsg: None,
+        origin: origin.into(),
+    })
+}
+
+/// Reads the `key value` lines up to the first line that starts with a number.
+fn parse_header<'a>(
+    lines: &mut std::iter::Peekable<impl Iterator<Item = (usize, &'a str)>>,
+    err: &impl Fn(usize, String) -> TerrainError,
+) -> Result<Header, TerrainError> {
     let (mut ncols, mut nrows, mut cell, mut nodata) = (None, None, None, None);
-    // (value, true when corner-registered)
-    type Registered = Option<(Real, bool)>;
-    let (mut x, mut y): (Registered, Registered) = (None, None);
+    let (mut x, mut y) = (None, None);
     while let Some(&(k, line)) = lines.peek() {
         let mut it = line.split_whitespace();
         let Some(key) = it.next() else {
@@ -69,8 +144,8 @@ pub fn parse(text: &str, origin: &str) -> Result<Grid, TerrainError> {
     let ncols = ncols.ok_or_else(|| missing("ncols"))?;
     let nrows = nrows.ok_or_else(|| missing("nrows"))?;
     let cell = cell.ok_or_else(|| missing("cellsize"))?;
-    let (xv, xcorner) = x.ok_or_else(|| missing("xllcorner or xllcenter"))?;
-    let (yv, ycorner) = y.ok_or_else(|| missing("yllcorner or yllcenter"))?;
+    let x = x.ok_or_else(|| missing("xllcorner or xllcenter"))?;
+    let y = y.ok_or_else(|| missing("yllcorner or yllcenter"))?;
     if ncols < 2 || nrows < 2 || cell.is_nan() || cell <= 0.0 {
         return Err(err(
             1,
@@ -79,54 +154,12 @@ pub fn parse(text: &str, origin: &str) -> Result<Grid, TerrainError> {
             ),
         ));
     }
-    // A header with absurd sizes must not allocate before the body proves it.
-    if ncols.checked_mul(nrows).is_none_or(|n| n > 400_000_000) {
-        return Err(err(
-            1,
-            format!("{ncols} × {nrows} cells is more than this reader takes (4e8)"),
-        ));
-    }
-    let mut z = vec![Real::NAN; ncols * nrows];
-    let mut count = 0usize;
-    let mut last_line = 0;
-    for (k, line) in lines {
-        for tok in line.split_whitespace() {
-            let v: Real = tok
-                .parse()
-                .map_err(|_| err(k + 1, format!("expected a number, found `{tok}`")))?;
-            if count >= ncols * nrows {
-                return Err(err(
-                    k + 1,
-                    format!("more than nrows × ncols = {} values", ncols * nrows),
-                ));
-            }
-            // Rows come from the north; the grid stores them from the south.
-            let (row_from_north, col) = (count / ncols, count % ncols);
-            let row = nrows - 1 - row_from_north;
-            z[row * ncols + col] = if Some(v) == nodata { Real::NAN } else { v };
-            count += 1;
-        }
-        last_line = k + 1;
-    }
-    if count != ncols * nrows {
-        return Err(err(
-            last_line,
-            format!(
-                "truncated: expected nrows × ncols = {nrows} × {ncols} = {} values, found {count} (row {} of {nrows} is incomplete)",
-                ncols * nrows,
-                count / ncols + 1
-            ),
-        ));
-    }
-    let half = 0.5 * cell;
-    Ok(Grid {
-        x0: if xcorner { xv + half } else { xv },
-        y0: if ycorner { yv + half } else { yv },
+    Ok(Header {
+        ncols,
+        nrows,
         cell,
-        cols: ncols,
-        rows: nrows,
-        z,
-        epsg: None,
-        origin: origin.into(),
+        nodata,
+        x,
+        y,
     })
 }

@@ -53,6 +53,9 @@ impl Extracted {
     }
 }
 
+/// Most samples along a path: 32 bytes each, 320 MB in all; a 10 km path every millimetre.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
 /// Samples `grid` along `path` every `spacing` m (default: half a cell), bilinear between cell
 /// centres. The path is oriented downhill: if its first vertex is lower than its last, it is
 /// flipped (and `reversed` says so).
@@ -98,7 +101,18 @@ pub fn extract(
     if reversed {
         line.0.reverse();
     }
-    let n = (length / spacing).floor() as usize;
+    let wanted = length / spacing;
+    if !(spacing > 0.0 && wanted <= MAX_SAMPLES as Real) {
+        return Err(TerrainError::TooManySamples {
+            path: path.origin.clone(),
+            length,
+            spacing,
+            samples: wanted,
+            most: MAX_SAMPLES,
+            fits: length / MAX_SAMPLES as Real,
+        });
+    }
+    let n = wanted.floor() as usize;
     let mut samples = Vec::with_capacity(n + 2);
     for k in 0..=n + 1 {
         let s = if k <= n { k as Real * spacing } else { length };

@@ -121,6 +121,24 @@ pub enum TerrainError {
         /// What the path does there: leaves the DEM or crosses nodata cells.
         reason: &'static str,
     },
+    /// Sampling the path would take more samples than the reader takes.
+    #[error(
+        "{path}: sampling its {length:.6e} m every {spacing:.3e} m takes {samples:.3e} samples, more than the {most} a profile takes; a spacing of at least {fits:.3e} m fits (terrain.spacing, or --spacing of talus profile)"
+    )]
+    TooManySamples {
+        /// The path file.
+        path: String,
+        /// The path's length (m).
+        length: f64,
+        /// The spacing asked for (m).
+        spacing: f64,
+        /// The samples it would take.
+        samples: f64,
+        /// The most a profile takes.
+        most: usize,
+        /// The smallest spacing that fits (m).
+        fits: f64,
+    },
     /// The path has no length.
     #[error("{origin}: the path has zero length")]
     ZeroLength {

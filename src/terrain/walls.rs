@@ -14,7 +14,12 @@ use crate::math::{Real, Vec2, vec2};
 
 /// Tangential reaction of a wall (a property of each wall, Lachamp et al. use none).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(
+    tag = "kind",
+    rename_all = "snake_case",
+    deny_unknown_fields,
+    try_from = "FrictionTable"
+)]
 pub enum BedFriction {
     /// Frictionless: the wall pushes along its normal only (the founding paper).
     None,
@@ -27,6 +32,35 @@ pub enum BedFriction {
     /// No slip: particles within one particle spacing of the wall lose their tangential
     /// velocity each step (a rough bed).
     NoSlip,
+}
+
+/// A friction table as written. Read through this rather than by serde's tag alone, which
+/// lets a kind without parameters (`none`, `no_slip`) take any key silently: an `angle` on a
+/// frictionless bed would be dropped without a word.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FrictionTable {
+    kind: String,
+    angle: Option<Real>,
+}
+
+impl TryFrom<FrictionTable> for BedFriction {
+    type Error = String;
+
+    fn try_from(t: FrictionTable) -> Result<Self, String> {
+        match (t.kind.as_str(), t.angle) {
+            ("coulomb", Some(angle)) => Ok(Self::Coulomb { angle }),
+            ("coulomb", None) => Err("kind = \"coulomb\" needs `angle` (degrees)".into()),
+            (kind @ ("none" | "no_slip"), Some(_)) => Err(format!(
+                "kind = \"{kind}\" takes no `angle` (only \"coulomb\" has a friction angle)"
+            )),
+            ("none", None) => Ok(Self::None),
+            ("no_slip", None) => Ok(Self::NoSlip),
+            (other, _) => Err(format!(
+                "unknown friction kind `{other}`, expected \"none\", \"coulomb\" or \"no_slip\""
+            )),
+        }
+    }
 }
 
 /// What a wall segment belongs to.

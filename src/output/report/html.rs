@@ -81,6 +81,16 @@ fn head(summary: &Summary) -> String {
         esc(&summary.status),
         esc(&summary.stop_reason)
     );
+    if !summary.derived.warnings.is_empty() {
+        let _ = writeln!(
+            h,
+            "<p class=\"warn\">Warnings of the scene (admissible, but named):</p>\n<ul class=\"warn\">"
+        );
+        for w in &summary.derived.warnings {
+            let _ = writeln!(h, "<li>{}</li>", esc(w));
+        }
+        let _ = writeln!(h, "</ul>");
+    }
     h
 }
 

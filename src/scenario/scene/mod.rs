@@ -20,14 +20,17 @@ use crate::terrain::profile::Profile;
 use crate::terrain::walls::Walls;
 use walls::Footprint;
 
+mod admissible;
 mod inflow;
 mod particles;
 mod probes;
+mod size;
 mod solver;
 mod terrain;
 mod walls;
 
 pub use inflow::InflowDerived;
+pub use size::{BYTES_PER_PARTICLE, MAX_PROFILE_BINS};
 pub use terrain::{DemProfile, TerrainCut};
 pub use walls::{DOWNSTREAM_END_WALL, UPSTREAM_END_WALL};
 
@@ -51,6 +54,10 @@ pub struct DerivedNumerics {
     pub initial_time_step_limits_s: TimeStepLimits,
     /// Wall segments after clipping.
     pub wall_segments: usize,
+    /// Fewest steps the run can take: `end.time` over the first step's limit (a flow that
+    /// speeds up takes more).
+    #[serde(default)]
+    pub estimated_steps: u64,
     /// How the profile was made from a DEM and a path, when it was.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dem_profile: Option<DemProfile>,
@@ -60,6 +67,10 @@ pub struct DerivedNumerics {
     /// The profile's cut, when `terrain.keep` keeps only part of it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub terrain_cut: Option<TerrainCut>,
+    /// What is admissible but named: a depth resolved by few particles, an inlet depth
+    /// rounded to whole rows, an inlet speed near the sound speed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// A scene ready to run.
@@ -87,6 +98,11 @@ impl Scene {
         let numerics = scenario.numerics.clone();
         let (dx, h) = (numerics.dx, numerics.h());
         let support = 2.0 * h;
+        // Sizes and placements checked before anything is allocated.
+        size::check_profile_bins(profile, support, dx, src)?;
+        size::check_particles(&scenario, profile, src)?;
+        let mut warnings =
+            admissible::check_placement(&scenario, profile, terrain.particle_range(), src)?;
         // The elevation range, raised by every wall, particle and inlet placed.
         let z_lo = profile.z.iter().copied().fold(Real::INFINITY, Real::min);
         let mut z_hi = profile
@@ -129,6 +145,13 @@ impl Scene {
             particles,
             inflow,
         );
+        let limits = solver.initial_limits();
+        size::check_run_length(&scenario, &limits, src)?;
+        warnings.extend(admissible::check_inlet_speed(
+            &scenario,
+            inflow.as_ref(),
+            src,
+        )?);
         let derived = DerivedNumerics {
             h_m: h,
             support_m: support,
@@ -136,9 +159,11 @@ impl Scene {
             particles: solver.particles().len(),
             initial_time_step_limits_s: solver.initial_limits(),
             wall_segments,
+            estimated_steps: (scenario.end.time / limits.dt()).ceil() as u64,
             dem_profile: terrain.dem_profile,
             inflow,
             terrain_cut: terrain.cut,
+            warnings,
         };
         Ok(Self {
             scenario,

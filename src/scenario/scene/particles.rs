@@ -9,8 +9,8 @@ use crate::sph::particles::Particles;
 
 impl Site<'_> {
     /// The particles of every release block of `scenario`, under gravity `gravity` (m/s²);
-    /// raises `z_hi` to the highest. A block must lie on the terrain, clear of the walls, and
-    /// be at least half a particle spacing thick.
+    /// raises `z_hi` to the highest. A block must lie on the terrain and clear of the walls
+    /// (its depth is checked in `admissible`).
     pub(super) fn release_blocks(
         &self,
         scenario: &Scenario,
@@ -37,12 +37,6 @@ impl Site<'_> {
                         r.s_start, r.s_end
                     )));
                 }
-            }
-            if r.thickness < 0.5 * dx {
-                return Err(src.invalid(format!(
-                    "{key}.thickness = {} m is thinner than half a particle spacing (numerics.dx = {dx} m)",
-                    r.thickness
-                )));
             }
             let first = particles.len();
             release::fill_block(

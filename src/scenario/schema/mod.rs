@@ -11,6 +11,8 @@ use crate::sph::params::{GuardLimits, Numerics};
 use crate::sph::rheology::RheologyConfig;
 use crate::terrain::walls::BedFriction;
 
+mod check;
+
 /// A whole scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -69,7 +71,11 @@ pub struct Scenario {
 #[serde(deny_unknown_fields)]
 pub struct TerrainConfig {
     /// Profile vertices `[[s, z], …]` (m), s strictly increasing downhill.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "pairs"
+    )]
     pub points: Option<Vec<[Real; 2]>>,
     /// A profile CSV with columns `s_m` and `z_m` (other columns ignored), relative to the
     /// scenario file.
@@ -103,7 +109,11 @@ pub struct TerrainConfig {
     /// An inflow at the kept start stands in for the flow from upstream; the summary says
     /// whether the cut influenced the result (material leaving through a cut end, a dead zone
     /// reaching the kept start). Default: the whole profile.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "pair"
+    )]
     pub keep: Option<[Real; 2]>,
 }
 
@@ -220,7 +230,11 @@ pub struct Station {
     pub times: Vec<Real>,
     /// A time window `[t0, t1]` (s) over which the profile is averaged at every output time.
     /// Default: none.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "pair"
+    )]
     pub window: Option<[Real; 2]>,
     /// Half the width along x of the strip the station measures, |x − s| ≤ half_width (m).
     /// Default: one particle spacing Δx, the narrowest strip that holds a particle of every
@@ -423,235 +437,32 @@ impl Scenario {
             })?;
         Ok(scenario)
     }
-
-    /// Checks every value that the schema alone cannot; the message names the key.
-    pub fn validate(&self) -> Result<(), String> {
-        let t = &self.terrain;
-        let given = [
-            t.points.is_some(),
-            t.csv.is_some(),
-            t.dem.is_some() || t.path.is_some(),
-        ];
-        if given.iter().filter(|g| **g).count() != 1 {
-            return Err("terrain: give exactly one of `points = [[s, z], …]`, `csv = \"profile.csv\"`, or `dem = \"dem.asc\"` with `path = \"path.csv\"`".into());
-        }
-        if t.dem.is_some() != t.path.is_some() {
-            return Err("terrain: `dem` and `path` go together".into());
-        }
-        for (key, v) in [
-            ("spacing", t.spacing),
-            ("simplify_tolerance", t.simplify_tolerance),
-        ] {
-            if let Some(v) = v {
-                positive(&format!("terrain.{key}"), v)?;
-            }
-        }
-        for (key, v) in [
-            ("upstream_wall", t.upstream_wall),
-            ("downstream_wall", t.downstream_wall),
-        ] {
-            if let Some(v) = v {
-                positive(&format!("terrain.{key}"), v)?;
-            }
-        }
-        if let Some([a, b]) = t.keep
-            && !(a.is_finite() && b.is_finite() && a < b)
-        {
-            return Err(format!(
-                "terrain.keep = [{a}, {b}]: expected [s_from, s_to] with s_from < s_to (m)"
-            ));
-        }
-        positive("material.density", self.material.density)?;
-        self.material.rheology.validate()?;
-        validate_friction("bed.friction", &self.bed.friction)?;
-        self.numerics.validate()?;
-        if self.releases.is_empty() && self.inflow.is_none() {
-            return Err("expected at least one [[release]] block or an [inflow]".into());
-        }
-        if let Some(f) = &self.inflow {
-            match (f.mass_rate, f.total_mass_rate, f.width) {
-                (Some(q), None, None) => positive("inflow.mass_rate", q)?,
-                (None, Some(total), Some(w)) => {
-                    positive("inflow.total_mass_rate", total)?;
-                    positive("inflow.width", w)?;
-                }
-                _ => {
-                    return Err("inflow: give `mass_rate` (kg/(s·m)), or `total_mass_rate` (kg/s) with `width` (m)".into());
-                }
-            }
-            positive("inflow.thickness", f.thickness)?;
-            if let Some(s) = f.s
-                && !s.is_finite()
-            {
-                return Err(format!("inflow.s must be a finite chainage in m, got {s}"));
-            }
-            if let Some(t) = f.until {
-                positive("inflow.until", t)?;
-            }
-        }
-        for (k, st) in self.stations.iter().enumerate() {
-            let key = format!("station[{}]", k + 1);
-            if !st.s.is_finite() {
-                return Err(format!(
-                    "{key}.s must be a finite chainage in m, got {}",
-                    st.s
-                ));
-            }
-            for t in &st.times {
-                if !(t.is_finite() && *t >= 0.0) {
-                    return Err(format!("{key}.times: expected times ≥ 0 s, got {t}"));
-                }
-            }
-            if let Some([a, b]) = st.window
-                && !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a)
-            {
-                return Err(format!(
-                    "{key}.window = [{a}, {b}]: expected [t0, t1] with 0 ≤ t0 < t1 (s)"
-                ));
-            }
-            if let Some(w) = st.half_width {
-                positive(&format!("{key}.half_width"), w)?;
-            }
-            if st.times.is_empty() && st.window.is_none() {
-                return Err(format!(
-                    "{key}: give `times = [...]` or `window = [t0, t1]`"
-                ));
-            }
-        }
-        if let Some(v) = self.measure.rest_speed {
-            positive("measure.rest_speed", v)?;
-        }
-        if let Some(c) = &self.channel {
-            positive("channel.width", c.width)?;
-            if let Some(a) = c.wall_friction_angle
-                && !(0.0..90.0).contains(&a)
-            {
-                return Err(format!(
-                    "channel.wall_friction_angle must be in [0, 90) degrees, got {a}"
-                ));
-            }
-        }
-        if let Some(p) = &self.periodic {
-            if !(p.slope >= 0.0 && p.slope < 90.0) {
-                return Err(format!(
-                    "periodic.slope must be in [0, 90) degrees, got {}",
-                    p.slope
-                ));
-            }
-            let flat = self
-                .terrain
-                .points
-                .as_ref()
-                .is_some_and(|v| v.len() == 2 && v[0][1] == v[1][1]);
-            if !flat {
-                return Err("periodic: the terrain must be one flat segment, `points = [[s0, z], [s1, z]]`; the slope comes from `periodic.slope`".into());
-            }
-            if self.terrain.upstream_wall.is_some()
-                || self.terrain.downstream_wall.is_some()
-                || self.terrain.keep.is_some()
-                || !self.structures.is_empty()
-                || self.inflow.is_some()
-            {
-                return Err(
-                    "periodic: a periodic strip has no end walls, kept range, structures or inflow"
-                        .into(),
-                );
-            }
-        }
-        for (k, r) in self.releases.iter().enumerate() {
-            let key = format!("release[{}]", k + 1);
-            if r.polygon.is_some() {
-                if self.terrain.dem.is_none() {
-                    return Err(format!(
-                        "{key}.polygon needs a terrain given by `dem` and `path`"
-                    ));
-                }
-                positive(&format!("{key}.thickness"), r.thickness)?;
-                continue;
-            }
-            if r.s_start.is_nan() || r.s_end.is_nan() {
-                return Err(format!(
-                    "{key}: expected `s_start` and `s_end` (m), or a release `polygon`"
-                ));
-            }
-            for (name, v) in [("s_start", r.s_start), ("s_end", r.s_end)] {
-                if !v.is_finite() {
-                    return Err(format!(
-                        "{key}.{name} must be a finite chainage in m, got {v}"
-                    ));
-                }
-            }
-            if r.s_end <= r.s_start {
-                return Err(format!(
-                    "{key}: s_end ({} m) must be greater than s_start ({} m)",
-                    r.s_end, r.s_start
-                ));
-            }
-            positive(&format!("{key}.thickness"), r.thickness)?;
-        }
-        for (k, s) in self.structures.iter().enumerate() {
-            let key = format!("structure[{}]", k + 1);
-            if !s.s.is_finite() {
-                return Err(format!(
-                    "{key}.s must be a finite chainage in m, got {}",
-                    s.s
-                ));
-            }
-            positive(&format!("{key}.height"), s.height)?;
-            if let Some(w) = s.crest_width {
-                positive(&format!("{key}.crest_width"), w)?;
-            }
-            if !(s.face_angle > 0.0 && s.face_angle <= 90.0) {
-                return Err(format!(
-                    "{key}.face_angle must be in (0, 90] degrees from the bed, got {}",
-                    s.face_angle
-                ));
-            }
-            if let Some(f) = &s.friction {
-                validate_friction(&format!("{key}.friction"), f)?;
-            }
-            if let Some(d) = s.probe_distance {
-                positive(&format!("{key}.probe_distance"), d)?;
-            }
-            if let Some(p) = s.load_threshold {
-                positive(&format!("{key}.load_threshold"), p)?;
-            }
-        }
-        positive("end.time", self.end.time)?;
-        if let Some(v) = self.end.rest_speed {
-            positive("end.rest_speed", v)?;
-        }
-        if let Some(w) = self.end.steady_window {
-            positive("end.steady_window", w)?;
-        }
-        positive("end.steady_tolerance", self.end.steady_tolerance)?;
-        if self.end.min_time.is_nan() || self.end.min_time < 0.0 {
-            return Err(format!(
-                "end.min_time must be ≥ 0 s, got {}",
-                self.end.min_time
-            ));
-        }
-        positive("output.interval", self.output.interval)?;
-        self.guards.validate()?;
-        Ok(())
-    }
 }
 
-fn positive(key: &str, v: Real) -> Result<(), String> {
-    if v > 0.0 && v.is_finite() {
-        Ok(())
-    } else {
-        Err(format!("{key} must be a positive number, got {v}"))
-    }
+/// `[a, b]`: exactly two numbers (serde alone would drop a third).
+fn pair<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[Real; 2]>, D::Error> {
+    let v: Option<Vec<Real>> = Option::deserialize(d)?;
+    v.map(|v| two(&v, "")).transpose()
 }
 
-fn validate_friction(key: &str, f: &BedFriction) -> Result<(), String> {
-    if let BedFriction::Coulomb { angle } = f
-        && !(*angle >= 0.0 && *angle < 90.0)
-    {
-        return Err(format!(
-            "{key}.angle must be in [0, 90) degrees, got {angle}"
-        ));
+/// `[[a, b], …]`: pairs of exactly two numbers each.
+fn pairs<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<Vec<[Real; 2]>>, D::Error> {
+    let v: Option<Vec<Vec<Real>>> = Option::deserialize(d)?;
+    v.map(|v| {
+        v.iter()
+            .enumerate()
+            .map(|(k, p)| two(p, &format!(" (point {})", k + 1)))
+            .collect()
+    })
+    .transpose()
+}
+
+fn two<E: serde::de::Error>(v: &[Real], at: &str) -> Result<[Real; 2], E> {
+    match v {
+        [a, b] => Ok([*a, *b]),
+        _ => Err(E::custom(format!(
+            "expected two numbers{at}, found {}",
+            v.len()
+        ))),
     }
-    Ok(())
 }

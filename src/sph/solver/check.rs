@@ -6,7 +6,9 @@ use serde::Serialize;
 use super::Solver;
 use super::integrate::{ESCAPED, GUARDED, LEFT_DOWNSTREAM, LEFT_UPSTREAM, NON_FINITE, OUT_OF_BAND};
 use crate::math::Real;
+use crate::sph::params::Numerics;
 use crate::sph::particles::retain;
+use crate::sph::timestep::TimeStepLimits;
 
 /// Counts of everything that left the domain or triggered a guard.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -107,9 +109,67 @@ pub enum SolverError {
         /// Its vertical velocity (m/s).
         uz: Real,
     },
+    /// The time step fell below the smallest admissible one: the state has blown up.
+    #[error(
+        "step {step}, t = {time:.6} s: the time step fell to {dt:.3e} s ({binding} limit), below the smallest admissible {smallest:.3e} s (guards.min_step_ratio times the first step); the largest speed is {max_speed:.3e} m/s and the largest acceleration {max_acc:.3e} m/s²: the flow has blown up"
+    )]
+    StepCollapsed {
+        /// Steps taken before this one.
+        step: u64,
+        /// Simulated time (s).
+        time: Real,
+        /// The step the limits allowed (s).
+        dt: Real,
+        /// Which limit bound: "acoustic", "force" or "viscous".
+        binding: &'static str,
+        /// The smallest admissible step (s).
+        smallest: Real,
+        /// Largest particle speed (m/s).
+        max_speed: Real,
+        /// Largest acceleration of the last step (m/s²).
+        max_acc: Real,
+    },
+    /// The run took `guards.max_steps` steps.
+    #[error(
+        "step {step}, t = {time:.6} s: guards.max_steps = {step} steps taken; the run would need more (raise guards.max_steps, or check what keeps the step at {dt:.3e} s)"
+    )]
+    TooManySteps {
+        /// Steps taken.
+        step: u64,
+        /// Simulated time (s).
+        time: Real,
+        /// The last step (s).
+        dt: Real,
+    },
 }
 
 impl Solver {
+    /// Before a step: fails when its limits fall below the smallest admissible step or the
+    /// run has taken `guards.max_steps` steps, so that the state stays the last good one.
+    pub(super) fn check_step(&self, limits: &TimeStepLimits) -> Result<(), SolverError> {
+        let dt = limits.dt();
+        if dt.is_nan() || dt < self.smallest_step {
+            let max_speed = limits_speed(&self.numerics, limits);
+            return Err(SolverError::StepCollapsed {
+                step: self.steps,
+                time: self.time,
+                dt,
+                binding: limits.binding(),
+                smallest: self.smallest_step,
+                max_speed,
+                max_acc: self.last_max_acc,
+            });
+        }
+        if self.steps >= self.guards.max_steps {
+            return Err(SolverError::TooManySteps {
+                step: self.steps,
+                time: self.time,
+                dt: self.last.map_or(dt, |r| r.dt),
+            });
+        }
+        Ok(())
+    }
+
     /// Reads the integration's flags: a diagnosis for the first particle with a non-finite
     /// value or a density out of its band, then the guard and outflow counts, the escaped
     /// share's check, and the removal of the particles that left.
@@ -231,4 +291,9 @@ impl Solver {
         retain(&mut self.minus_p_over_rho2, &keep);
         retain(&mut self.rates, &keep);
     }
+}
+
+/// The largest speed (m/s) behind the acoustic limit C h/(c + |u|max).
+fn limits_speed(n: &Numerics, limits: &TimeStepLimits) -> Real {
+    (n.cfl * n.h() / limits.acoustic - n.sound_speed).max(0.0)
 }

@@ -151,6 +151,8 @@ pub struct Solver {
     period: Option<(Real, Real)>,
     /// Side walls of a channel: (width W (m), friction coefficient μ_w).
     side_walls: Option<(Real, Real)>,
+    /// Smallest admissible step (s): below it the state has blown up and the step fails.
+    smallest_step: Real,
 }
 
 impl Solver {
@@ -180,7 +182,7 @@ impl Solver {
         let mut particles = particles;
         particles.shrink_to_fit();
         let n = particles.len();
-        Self {
+        let mut solver = Self {
             gravity: vec2(0.0, -numerics.gravity),
             eos: LinearEos {
                 rho0,
@@ -217,7 +219,16 @@ impl Solver {
             inflow: None,
             period: None,
             side_walls: None,
-        }
+            smallest_step: 0.0,
+        };
+        solver.smallest_step = solver.guards.min_step_ratio * solver.initial_limits().dt();
+        solver
+    }
+
+    /// The smallest admissible time step (s): `guards.min_step_ratio` times the first step's
+    /// limit ([`Solver::initial_limits`]).
+    pub fn smallest_step(&self) -> Real {
+        self.smallest_step
     }
 
     /// Side-wall friction of a channel `width` (m) wide, with wall friction coefficient
@@ -401,6 +412,7 @@ impl Solver {
         let pass = self.pass_density_and_stress();
         self.counts.viscosity_capped += pass.capped;
         let limits = TimeStepLimits::new(&self.numerics, max_speed, self.last_max_acc, pass.max_nu);
+        self.check_step(&limits)?;
         let dt = limits.dt().min(dt_max);
         let every = self.numerics.density_filter_interval as u64;
         if every > 0 && (self.steps + 1).is_multiple_of(every) {

@@ -1,0 +1,283 @@
+//! The checks the schema alone cannot make: ranges, keys that go together, one of several
+//! ways to give a thing. One function per table, called in the order the reference lists them;
+//! every message names the key, the value and what was expected.
+
+use super::{
+    ChannelConfig, EndCondition, InflowConfig, PeriodicConfig, Release, Scenario, Station,
+    Structure, TerrainConfig,
+};
+use crate::math::Real;
+use crate::terrain::walls::BedFriction;
+
+impl Scenario {
+    /// Checks every value that the schema alone cannot; the message names the key.
+    pub fn validate(&self) -> Result<(), String> {
+        check_terrain(&self.terrain)?;
+        positive("material.density", self.material.density)?;
+        self.material.rheology.validate()?;
+        check_friction("bed.friction", &self.bed.friction)?;
+        self.numerics.validate()?;
+        if self.releases.is_empty() && self.inflow.is_none() {
+            return Err("expected at least one [[release]] block or an [inflow]".into());
+        }
+        if let Some(f) = &self.inflow {
+            check_inflow(f)?;
+        }
+        for (k, st) in self.stations.iter().enumerate() {
+            check_station(&format!("station[{}]", k + 1), st)?;
+        }
+        if let Some(v) = self.measure.rest_speed {
+            positive("measure.rest_speed", v)?;
+        }
+        if let Some(c) = &self.channel {
+            check_channel(c)?;
+        }
+        if let Some(p) = &self.periodic {
+            self.check_periodic(p)?;
+        }
+        for (k, r) in self.releases.iter().enumerate() {
+            self.check_release(&format!("release[{}]", k + 1), r)?;
+        }
+        for (k, s) in self.structures.iter().enumerate() {
+            check_structure(&format!("structure[{}]", k + 1), s)?;
+        }
+        check_end(&self.end)?;
+        positive("output.interval", self.output.interval)?;
+        // The steady check compares output times a window apart; a window shorter than the
+        // interval compares a row with itself's neighbour and can declare steady flow at once.
+        if let Some(w) = self.end.steady_window
+            && w < self.output.interval
+        {
+            return Err(format!(
+                "end.steady_window = {w} s is shorter than output.interval = {} s: steady flow is judged between output times, so the window must hold at least one interval",
+                self.output.interval
+            ));
+        }
+        self.guards.validate()?;
+        Ok(())
+    }
+
+    /// A periodic strip is one flat segment with nothing that breaks its periodicity.
+    fn check_periodic(&self, p: &PeriodicConfig) -> Result<(), String> {
+        if !(p.slope >= 0.0 && p.slope < 90.0) {
+            return Err(format!(
+                "periodic.slope must be in [0, 90) degrees, got {}",
+                p.slope
+            ));
+        }
+        let flat = self
+            .terrain
+            .points
+            .as_ref()
+            .is_some_and(|v| v.len() == 2 && v[0][1] == v[1][1]);
+        if !flat {
+            return Err("periodic: the terrain must be one flat segment, `points = [[s0, z], [s1, z]]`; the slope comes from `periodic.slope`".into());
+        }
+        if self.terrain.upstream_wall.is_some()
+            || self.terrain.downstream_wall.is_some()
+            || self.terrain.keep.is_some()
+            || !self.structures.is_empty()
+            || self.inflow.is_some()
+        {
+            return Err(
+                "periodic: a periodic strip has no end walls, kept range, structures or inflow"
+                    .into(),
+            );
+        }
+        Ok(())
+    }
+
+    /// A release is a chainage range or, on a DEM terrain, a polygon.
+    fn check_release(&self, key: &str, r: &Release) -> Result<(), String> {
+        if r.polygon.is_some() {
+            if self.terrain.dem.is_none() {
+                return Err(format!(
+                    "{key}.polygon needs a terrain given by `dem` and `path`"
+                ));
+            }
+            return positive(&format!("{key}.thickness"), r.thickness);
+        }
+        if r.s_start.is_nan() || r.s_end.is_nan() {
+            return Err(format!(
+                "{key}: expected `s_start` and `s_end` (m), or a release `polygon`"
+            ));
+        }
+        for (name, v) in [("s_start", r.s_start), ("s_end", r.s_end)] {
+            if !v.is_finite() {
+                return Err(format!(
+                    "{key}.{name} must be a finite chainage in m, got {v}"
+                ));
+            }
+        }
+        if r.s_end <= r.s_start {
+            return Err(format!(
+                "{key}: s_end ({} m) must be greater than s_start ({} m)",
+                r.s_end, r.s_start
+            ));
+        }
+        positive(&format!("{key}.thickness"), r.thickness)
+    }
+}
+
+fn check_terrain(t: &TerrainConfig) -> Result<(), String> {
+    let given = [
+        t.points.is_some(),
+        t.csv.is_some(),
+        t.dem.is_some() || t.path.is_some(),
+    ];
+    if given.iter().filter(|g| **g).count() != 1 {
+        return Err("terrain: give exactly one of `points = [[s, z], …]`, `csv = \"profile.csv\"`, or `dem = \"dem.asc\"` with `path = \"path.csv\"`".into());
+    }
+    if t.dem.is_some() != t.path.is_some() {
+        return Err("terrain: `dem` and `path` go together".into());
+    }
+    for (key, v) in [
+        ("spacing", t.spacing),
+        ("simplify_tolerance", t.simplify_tolerance),
+        ("upstream_wall", t.upstream_wall),
+        ("downstream_wall", t.downstream_wall),
+    ] {
+        if let Some(v) = v {
+            positive(&format!("terrain.{key}"), v)?;
+        }
+    }
+    if let Some([a, b]) = t.keep
+        && !(a.is_finite() && b.is_finite() && a < b)
+    {
+        return Err(format!(
+            "terrain.keep = [{a}, {b}]: expected [s_from, s_to] with s_from < s_to (m)"
+        ));
+    }
+    Ok(())
+}
+
+fn check_inflow(f: &InflowConfig) -> Result<(), String> {
+    match (f.mass_rate, f.total_mass_rate, f.width) {
+        (Some(q), None, None) => positive("inflow.mass_rate", q)?,
+        (None, Some(total), Some(w)) => {
+            positive("inflow.total_mass_rate", total)?;
+            positive("inflow.width", w)?;
+        }
+        _ => {
+            return Err(
+                "inflow: give `mass_rate` (kg/(s·m)), or `total_mass_rate` (kg/s) with `width` (m)"
+                    .into(),
+            );
+        }
+    }
+    positive("inflow.thickness", f.thickness)?;
+    if let Some(s) = f.s
+        && !s.is_finite()
+    {
+        return Err(format!("inflow.s must be a finite chainage in m, got {s}"));
+    }
+    if let Some(t) = f.until {
+        positive("inflow.until", t)?;
+    }
+    Ok(())
+}
+
+fn check_station(key: &str, st: &Station) -> Result<(), String> {
+    if !st.s.is_finite() {
+        return Err(format!(
+            "{key}.s must be a finite chainage in m, got {}",
+            st.s
+        ));
+    }
+    for t in &st.times {
+        if !(t.is_finite() && *t >= 0.0) {
+            return Err(format!("{key}.times: expected times ≥ 0 s, got {t}"));
+        }
+    }
+    if let Some([a, b]) = st.window
+        && !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a)
+    {
+        return Err(format!(
+            "{key}.window = [{a}, {b}]: expected [t0, t1] with 0 ≤ t0 < t1 (s)"
+        ));
+    }
+    if let Some(w) = st.half_width {
+        positive(&format!("{key}.half_width"), w)?;
+    }
+    if st.times.is_empty() && st.window.is_none() {
+        return Err(format!(
+            "{key}: give `times = [...]` or `window = [t0, t1]`"
+        ));
+    }
+    Ok(())
+}
+
+fn check_channel(c: &ChannelConfig) -> Result<(), String> {
+    positive("channel.width", c.width)?;
+    if let Some(a) = c.wall_friction_angle
+        && !(0.0..90.0).contains(&a)
+    {
+        return Err(format!(
+            "channel.wall_friction_angle must be in [0, 90) degrees, got {a}"
+        ));
+    }
+    Ok(())
+}
+
+fn check_structure(key: &str, s: &Structure) -> Result<(), String> {
+    if !s.s.is_finite() {
+        return Err(format!(
+            "{key}.s must be a finite chainage in m, got {}",
+            s.s
+        ));
+    }
+    positive(&format!("{key}.height"), s.height)?;
+    if let Some(w) = s.crest_width {
+        positive(&format!("{key}.crest_width"), w)?;
+    }
+    if !(s.face_angle > 0.0 && s.face_angle <= 90.0) {
+        return Err(format!(
+            "{key}.face_angle must be in (0, 90] degrees from the bed, got {}",
+            s.face_angle
+        ));
+    }
+    if let Some(f) = &s.friction {
+        check_friction(&format!("{key}.friction"), f)?;
+    }
+    if let Some(d) = s.probe_distance {
+        positive(&format!("{key}.probe_distance"), d)?;
+    }
+    if let Some(p) = s.load_threshold {
+        positive(&format!("{key}.load_threshold"), p)?;
+    }
+    Ok(())
+}
+
+fn check_end(e: &EndCondition) -> Result<(), String> {
+    positive("end.time", e.time)?;
+    if let Some(v) = e.rest_speed {
+        positive("end.rest_speed", v)?;
+    }
+    if let Some(w) = e.steady_window {
+        positive("end.steady_window", w)?;
+    }
+    positive("end.steady_tolerance", e.steady_tolerance)?;
+    if e.min_time.is_nan() || e.min_time < 0.0 {
+        return Err(format!("end.min_time must be ≥ 0 s, got {}", e.min_time));
+    }
+    Ok(())
+}
+
+fn positive(key: &str, v: Real) -> Result<(), String> {
+    if v > 0.0 && v.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("{key} must be a positive number, got {v}"))
+    }
+}
+
+fn check_friction(key: &str, f: &BedFriction) -> Result<(), String> {
+    if let BedFriction::Coulomb { angle } = f
+        && !(*angle >= 0.0 && *angle < 90.0)
+    {
+        return Err(format!(
+            "{key}.angle must be in [0, 90) degrees, got {angle}"
+        ));
+    }
+    Ok(())
+}
