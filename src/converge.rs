@@ -12,9 +12,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::math::Real;
-use crate::output::OutputError;
 use crate::output::plot::{Chart, Series};
 use crate::output::summary::Summary;
+use crate::output::{OutputError, atomic};
 use crate::run::{RunOptions, run_scene};
 use crate::scenario::{Scenario, Scene};
 
@@ -282,6 +282,10 @@ fn run_one(
         &RunOptions {
             out_dir: dir.to_path_buf(),
             threads,
+            // The study's own folder for this run: a study run again into the same
+            // directory replaces it.
+            force: true,
+            interrupt: None,
         },
         &mut |_, _| {},
     )
@@ -408,7 +412,7 @@ fn write(
         csv.push('\n');
     }
     let path = dir.join("convergence.csv");
-    std::fs::write(&path, csv).map_err(OutputError::at(&path))?;
+    atomic::write(&path, csv)?;
     let mut md = format!(
         "# Convergence of {}\n\nError estimates:\n\n",
         scenario.display()
@@ -430,7 +434,7 @@ fn write(
     }
     md.push_str("\n![error against wall time](convergence.png)\n");
     let path = dir.join("convergence.md");
-    std::fs::write(&path, md).map_err(OutputError::at(&path))?;
+    atomic::write(&path, md)?;
     // Chart: log10 error against log10 wall time, one series per option and result.
     let mut chart = Chart::new(
         "Estimated error against cost",

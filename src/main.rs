@@ -3,7 +3,7 @@
 //! clap parses the arguments; each subcommand is carried out by its module in [`cli`], and
 //! [`cli::exit`] turns the result into the exit code: 0 done, 1 the run stopped with a
 //! diagnosis or a validation result left its band, 2 bad input, 3 an output could not be
-//! written.
+//! written, 130 the run was interrupted (SIGINT or SIGTERM) and wrote its results.
 
 mod cli;
 

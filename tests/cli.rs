@@ -233,6 +233,172 @@ fn a_run_that_goes_wrong_says_why_and_keeps_its_files() {
     assert!(run.join("particles.pvd").exists() && run.join("scenario.resolved.toml").exists());
 }
 
+#[test]
+fn a_run_directory_holds_one_run_and_force_keeps_the_users_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let with_station = TINY.replace("[end]", "[[station]]\ns = 0.15\ntimes = [0.02]\n[end]");
+    write(dir.path(), "station.toml", &with_station);
+    write(dir.path(), "tiny.toml", TINY);
+    let first = talus(&["run", "station.toml", "-o", "out", "-q"], dir.path());
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let run = dir.path().join("out");
+    let summary = std::fs::read(run.join("summary.json")).unwrap();
+    // A second run into it is refused, and changes nothing there.
+    let again = talus(&["run", "tiny.toml", "-o", "out", "-q"], dir.path());
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert_eq!(again.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("the run directory out is not empty")
+            && err.contains("--force")
+            && err.contains("-o"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(run.join("summary.json")).unwrap(), summary);
+    // With --force, what the first run wrote goes (the station's profiles too: the second run
+    // has none), and the user's own files stay.
+    write(&run, "notes.txt", "field visit 2026-03-02");
+    write(&run.join("plots"), "sketch.txt", "mine");
+    let forced = talus(
+        &["run", "tiny.toml", "-o", "out", "-q", "--force"],
+        dir.path(),
+    );
+    assert!(
+        forced.status.success(),
+        "{}",
+        String::from_utf8_lossy(&forced.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(run.join("notes.txt")).unwrap(),
+        "field visit 2026-03-02"
+    );
+    assert!(run.join("plots/sketch.txt").exists());
+    assert!(
+        !run.join("velocity_profiles.csv").exists(),
+        "the earlier run's file is removed"
+    );
+    assert!(run.join("report.html").exists() && run.join("summary.json").exists());
+    let resolved = std::fs::read_to_string(run.join("scenario.resolved.toml")).unwrap();
+    assert!(
+        !resolved.contains("[[station]]"),
+        "the second run's scenario"
+    );
+}
+
+/// Sends `signal` (`-INT`, `-TERM`) to a run of a scene that would go on for a long time, once
+/// it has written a few rows: the run stops after its step, writes every result with the status
+/// `interrupted` and exits 130; `talus report` then reads it. Every wait is bounded.
+#[cfg(unix)]
+fn interrupt_a_run(signal: &str) {
+    use std::io::Read as _;
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let long = TINY
+        .replace("time = 0.05", "time = 1000.0")
+        .replace("snapshot_every = 2", "snapshot_every = 20");
+    write(dir.path(), "long.toml", &long);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_talus"))
+        .args(["run", "long.toml", "-o", "out", "--threads", "1"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("talus starts");
+    let run = dir.path().join("out");
+    let started = Instant::now();
+    let rows = |run: &Path| {
+        std::fs::read_to_string(run.join("timeseries.csv"))
+            .map(|t| common::data_rows(&t).len())
+            .unwrap_or(0)
+    };
+    while rows(&run) < 3 {
+        if started.elapsed() > Duration::from_secs(60) || child.try_wait().unwrap().is_some() {
+            let _ = child.kill();
+            panic!("the run did not get going ({} rows)", rows(&run));
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert!(
+        !run.join("summary.json").exists(),
+        "no summary while it runs"
+    );
+    let pid = child.id().to_string();
+    let sent = Command::new("kill").args([signal, &pid]).status().unwrap();
+    assert!(sent.success());
+    let sent_at = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if sent_at.elapsed() > Duration::from_secs(120) {
+            let _ = child.kill();
+            panic!("the run did not stop after {signal}");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let mut stderr = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut stderr)
+        .unwrap();
+    assert_eq!(status.code(), Some(130), "{signal}: {stderr}");
+    assert!(
+        stderr.contains("the run was interrupted at t = "),
+        "{stderr}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "interrupted");
+    assert!(
+        summary["stop_reason"]
+            .as_str()
+            .unwrap()
+            .starts_with("interrupted at t = ")
+    );
+    // The last row is the state it stopped at, as the summary says; the envelopes, the last
+    // snapshot and the report are written; no temporary is left.
+    let end = summary["end_time_s"].as_f64().unwrap();
+    assert!(end > 0.0 && end < 1000.0, "{end}");
+    let series = common::data_rows(&std::fs::read_to_string(run.join("timeseries.csv")).unwrap());
+    assert_eq!(series.last().unwrap()[0], end);
+    let pvd = std::fs::read_to_string(run.join("particles.pvd")).unwrap();
+    assert!(pvd.contains(&format!("timestep=\"{end}\"")), "{pvd}");
+    assert!(run.join("envelopes.csv").exists() && run.join("report.html").exists());
+    for entry in std::fs::read_dir(&run).unwrap() {
+        let name = entry.unwrap().file_name();
+        assert!(!name.to_string_lossy().starts_with('.'), "{name:?} left");
+    }
+    // `talus report` rebuilds the report of the interrupted run, saying so.
+    std::fs::remove_file(run.join("report.html")).unwrap();
+    let report = talus(&["report", "out"], dir.path());
+    assert!(
+        report.status.success(),
+        "{}",
+        String::from_utf8_lossy(&report.stderr)
+    );
+    let html = std::fs::read_to_string(run.join("report.html")).unwrap();
+    assert!(
+        html.contains("Status: <b>interrupted</b>") && html.contains("was interrupted at t = ")
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn sigint_stops_a_run_that_then_writes_everything_and_exits_130() {
+    interrupt_a_run("-INT");
+}
+
+#[cfg(unix)]
+#[test]
+fn sigterm_stops_a_run_as_sigint_does() {
+    interrupt_a_run("-TERM");
+}
+
 /// Runs `talus run` on a scenario text and returns (exit code, stderr).
 fn bad(text: &str, extra: &[(&str, &str)]) -> (Option<i32>, String) {
     let dir = tempfile::tempdir().unwrap();
@@ -625,15 +791,18 @@ fn converge_runs_each_spacing_and_option_and_charts_error_against_cost() {
 fn converge_before_and_validate_case_name_their_bad_input() {
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "tiny.toml", TINY);
-    let out = talus(
-        &["converge", "tiny.toml", "--dx", "0.02,0.01", "-o", "first"],
-        dir.path(),
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    // Run twice into the same directory: a study replaces its own runs.
+    for _ in 0..2 {
+        let out = talus(
+            &["converge", "tiny.toml", "--dx", "0.02,0.01", "-o", "first"],
+            dir.path(),
+        );
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
     let out = talus(
         &[
             "converge",

@@ -406,7 +406,10 @@ fn column_at_rest_loads_its_wall_with_the_hydrostatic_force() {
 fn depth_envelope_of_a_column_at_rest_is_its_height() {
     let text = WATER_BOX.replace("time = 1.0", "time = 0.05");
     let (outcome, dir) = common::run(&text, 2);
-    assert_eq!(outcome.summary.status, "completed");
+    assert_eq!(
+        outcome.summary.status,
+        talus::output::summary::Status::Completed
+    );
     let csv = std::fs::read_to_string(dir.path().join("envelopes.csv")).unwrap();
     assert!(csv.contains("# max_depth_m: largest flow depth normal to the bed"));
     let rows = common::data_rows(&csv);

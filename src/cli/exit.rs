@@ -5,6 +5,10 @@
 //! - 1: the run stopped with a diagnosis, or a validation result left its band.
 //! - 2: bad input (scenario, terrain, flags). Flags that clap rejects exit 2 from clap itself.
 //! - 3: an output could not be written.
+//! - 130 ([`INTERRUPTED`]): the run was interrupted (SIGINT, as Ctrl-C sends, or SIGTERM); it
+//!   stopped after the step in progress and wrote everything a normal end writes, with
+//!   `summary.json` saying `"status": "interrupted"`. A second signal exits at once, with the
+//!   same code.
 //!
 //! Each library error type maps to one of these in a `From` impl below, so that a subcommand
 //! only writes `?`. The codes of a few errors are not what their names suggest; they are kept
@@ -22,6 +26,11 @@ use talus::scenario::ScenarioError;
 use talus::terrain::TerrainError;
 use talus::validate::ValidateError;
 
+/// The exit code of an interrupted run: 128 + SIGINT's number, what a shell reports for a
+/// process that Ctrl-C ended, and also used for SIGTERM, so that a script sees one code for a
+/// run that was stopped from outside and kept its results.
+pub const INTERRUPTED: u8 = 130;
+
 /// Why a subcommand did not end with exit code 0, and its message.
 #[derive(Debug)]
 pub enum CliError {
@@ -31,6 +40,8 @@ pub enum CliError {
     Input(anyhow::Error),
     /// An output could not be written: exit 3.
     Output(anyhow::Error),
+    /// The run was interrupted and wrote its results: exit [`INTERRUPTED`].
+    Interrupted(anyhow::Error),
 }
 
 impl CliError {
@@ -40,6 +51,7 @@ impl CliError {
             Self::Stopped(e) => Self::Stopped(e.context(context)),
             Self::Input(e) => Self::Input(e.context(context)),
             Self::Output(e) => Self::Output(e.context(context)),
+            Self::Interrupted(e) => Self::Interrupted(e.context(context)),
         }
     }
 
@@ -49,13 +61,14 @@ impl CliError {
             Self::Stopped(_) => 1,
             Self::Input(_) => 2,
             Self::Output(_) => 3,
+            Self::Interrupted(_) => INTERRUPTED,
         }
     }
 
     /// The error, with its context.
     fn error(&self) -> &anyhow::Error {
         match self {
-            Self::Stopped(e) | Self::Input(e) | Self::Output(e) => e,
+            Self::Stopped(e) | Self::Input(e) | Self::Output(e) | Self::Interrupted(e) => e,
         }
     }
 }
@@ -94,7 +107,8 @@ impl From<OutputError> for CliError {
 impl From<RunError> for CliError {
     fn from(e: RunError) -> Self {
         match e {
-            RunError::Scenario(_) => Self::Input(e.into()),
+            // A run directory in use is a choice of the user's, like the scenario.
+            RunError::Scenario(_) | RunError::NotEmpty { .. } => Self::Input(e.into()),
             // A thread pool that cannot start is not an output, but has always exited 3.
             RunError::Output(_) | RunError::Threads { .. } => Self::Output(e.into()),
         }

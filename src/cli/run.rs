@@ -1,27 +1,36 @@
 //! `talus run`: a scenario run from start to end into a run directory, with a start-up
-//! report, a progress bar and a closing summary on stderr.
+//! report, a progress bar and a closing summary on stderr. SIGINT and SIGTERM stop the run
+//! after the step in progress, with every result written (exit 130); a second one exits at
+//! once.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
 use talus::measure::cut::CutInfluence;
-use talus::output::summary::Summary;
-use talus::run::{RunOptions, prepare, run_scene};
+use talus::output::summary::{Status, Summary};
+use talus::run::{RunError, RunOptions, prepare, run_scene};
 use talus::scenario::scene::DerivedNumerics;
 
-use super::exit::CliError;
+use super::exit::{CliError, INTERRUPTED};
 
 /// Arguments of `talus run`.
 #[derive(clap::Args)]
 pub struct RunArgs {
     /// The scenario file (TOML).
     pub scenario: PathBuf,
-    /// Run directory (created if missing). Default: runs/<scenario file name without its
-    /// extension>.
+    /// Run directory (created if missing; one that already holds files is refused, unless
+    /// --force). Default: runs/<scenario file name without its extension>.
     #[arg(short, long)]
     pub out: Option<PathBuf>,
+    /// Run into a directory that already holds files: the files a run writes there (the
+    /// resolved scenario, the CSV tables, the snapshots, summary.json, plots/, report.html) are
+    /// removed first; any other file is kept.
+    #[arg(long)]
+    pub force: bool,
     /// Worker threads; 0 uses all cores.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
@@ -40,6 +49,7 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     let RunArgs {
         scenario,
         out,
+        force,
         threads,
         quiet,
         no_report,
@@ -51,18 +61,41 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     }
     let bar = progress_bar(quiet);
     let bar_ref = bar.clone();
+    let interrupt = interrupt_on_signals();
+    let heard = Arc::clone(&interrupt);
+    let mut told = false;
     let mut progress = move |t: f64, t_end: f64| {
         if let Some(b) = &bar_ref {
             b.set_position((1000.0 * t / t_end) as u64);
             b.set_message(format!("t = {t:.3} / {t_end} s"));
         }
+        if !told && heard.load(Ordering::Relaxed) {
+            told = true;
+            let note = format!(
+                "  interrupted at t = {t:.4} s: writing the results (a second Ctrl-C quits at once)"
+            );
+            match &bar_ref {
+                Some(b) => b.println(note),
+                None if !quiet => eprintln!("{note}"),
+                None => {}
+            }
+        }
     };
     let options = RunOptions {
         out_dir: out_dir.clone(),
         threads,
+        force,
+        interrupt: Some(interrupt),
     };
-    let outcome = run_scene(scene, &options, &mut progress)
-        .map_err(|e| CliError::from(e).context(format!("running {}", scenario.display())))?;
+    let outcome = run_scene(scene, &options, &mut progress).map_err(|e| {
+        match e {
+            RunError::NotEmpty { .. } => CliError::Input(anyhow!(
+                "{e}; pass --force to remove what a run wrote there (other files are kept), or choose another -o"
+            )),
+            e => CliError::from(e),
+        }
+        .context(format!("running {}", scenario.display()))
+    })?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -82,13 +115,41 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
             eprintln!("  report: {}", files.html.display());
         }
     }
-    match &outcome.failure {
-        Some(e) => Err(CliError::Stopped(anyhow!(
+    match (&outcome.failure, outcome.summary.status) {
+        (Some(e), _) => Err(CliError::Stopped(anyhow!(
             "the run stopped: {e}\n  everything written until then is kept in {}",
             out_dir.display()
         ))),
-        None => Ok(()),
+        (None, Status::Interrupted) => Err(CliError::Interrupted(anyhow!(
+            "the run was interrupted at t = {:.4} s, before its end\n  everything until then is written in {} (summary.json: \"status\": \"interrupted\")",
+            outcome.summary.end_time_s,
+            out_dir.display()
+        ))),
+        (None, _) => Ok(()),
     }
+}
+
+/// A flag that SIGINT and SIGTERM set, for the run to stop after the step in progress and
+/// write its results; while it is set, a second signal exits at once with [`INTERRUPTED`]
+/// (what is written by then is whole: every file is written complete or not at all).
+fn interrupt_on_signals() -> Arc<AtomicBool> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    use signal_hook::flag;
+    let stop = Arc::new(AtomicBool::new(false));
+    for (signal, name) in [(SIGINT, "SIGINT"), (SIGTERM, "SIGTERM")] {
+        // The shutdown is registered first, so that it reads the flag before this signal sets
+        // it: set already, this is the second signal.
+        let installed =
+            flag::register_conditional_shutdown(signal, i32::from(INTERRUPTED), Arc::clone(&stop))
+                .and_then(|_| flag::register(signal, Arc::clone(&stop)));
+        if let Err(e) = installed {
+            // The run goes on: it cannot be stopped cleanly by this signal, that is all.
+            eprintln!(
+                "warning: cannot handle {name} ({e}); it may end the run without its summary"
+            );
+        }
+    }
+    stop
 }
 
 /// A progress bar on stderr, only when it is a terminal and the run is not quiet.

@@ -27,5 +27,5 @@ pub fn write(path: &Path, e: &Envelopes) -> Result<(), OutputError> {
     for k in 0..e.max_speed.len() {
         let _ = writeln!(s, "{},{},{}", e.s(k), e.max_speed[k], e.max_depth[k]);
     }
-    std::fs::write(path, s).map_err(OutputError::at(path))
+    super::atomic::write(path, s)
 }

@@ -15,7 +15,11 @@
 //! - [`table`] writes a CSV table row by row, as the four tables above it use.
 //! - [`report`] draws the plots (SVG and PNG) and writes `report.html` from a run directory.
 //! - [`resolved`] writes `scenario.resolved.toml`, the scenario with every default filled in.
+//! - [`atomic`] writes a file whole or not at all (a temporary beside it, renamed when
+//!   complete): every file above that is written in one go goes through it; the tables that
+//!   grow with the run are written row by row instead (`FlushedFile`).
 
+pub mod atomic;
 pub mod dead_zones;
 pub mod envelopes;
 pub mod face_pressure;
@@ -45,7 +49,9 @@ pub struct OutputError {
 }
 
 /// A file written line by line and flushed after each write, so that a run that stops keeps
-/// every row it wrote.
+/// every row it wrote. It grows under its own name, as the run goes, and is not written
+/// through [`atomic`]: a run killed outright keeps the rows written until then, at most the
+/// last of them cut short.
 pub(crate) struct FlushedFile {
     path: PathBuf,
     out: std::io::BufWriter<std::fs::File>,

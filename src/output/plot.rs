@@ -303,9 +303,9 @@ impl Chart {
     pub fn write(&self, stem: &Path) -> Result<(), OutputError> {
         let (svg, png) = render(&self.to_svg(), stem)?;
         let svg_path = stem.with_extension("svg");
-        std::fs::write(&svg_path, svg).map_err(OutputError::at(&svg_path))?;
+        super::atomic::write(&svg_path, svg)?;
         let png_path = stem.with_extension("png");
-        std::fs::write(&png_path, png).map_err(OutputError::at(&png_path))?;
+        super::atomic::write(&png_path, png)?;
         Ok(())
     }
 }

@@ -38,7 +38,7 @@ pub fn write_csv(path: &Path, ex: &Extracted, dem: &str, line: &str) -> Result<(
             p.s, p.x, p.y, p.z, slope
         );
     }
-    std::fs::write(path, s).map_err(OutputError::at(path))
+    super::atomic::write(path, s)
 }
 
 /// Writes an SVG plot of z against s (equal axes would flatten most paths, so z is
@@ -109,7 +109,7 @@ pub fn write_svg(path: &Path, ex: &Extracted, title: &str) -> Result<(), OutputE
         sz / sx
     );
     svg.push_str("</svg>\n");
-    std::fs::write(path, svg).map_err(OutputError::at(path))
+    super::atomic::write(path, svg)
 }
 
 fn escape(s: &str) -> String {

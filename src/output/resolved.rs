@@ -16,7 +16,7 @@ pub fn write(path: &Path, scenario: &Scenario, source: &Path) -> Result<String, 
         "# The scenario as run: {}, with every default filled in.\n# Units: SI (m, s, kg, Pa); angles in degrees. See docs/scenario.md.\n{body}",
         source.display()
     );
-    std::fs::write(path, &text).map_err(OutputError::at(path))?;
+    super::atomic::write(path, &text)?;
     Ok(sha256_hex(text.as_bytes()))
 }
 

@@ -29,8 +29,8 @@ pub struct Summary {
     pub scenario_sha256: String,
     /// Its title.
     pub title: String,
-    /// `completed` or `failed`.
-    pub status: String,
+    /// How the run ended: `completed`, `failed` or `interrupted`.
+    pub status: Status,
     /// Why the run ended.
     pub stop_reason: String,
     /// The diagnosis when the run failed.
@@ -66,6 +66,38 @@ pub struct Summary {
     pub derived: DerivedNumerics,
     /// Machine-dependent figures of the run.
     pub run: RunInfo,
+}
+
+/// How a run ended: `summary.json`'s `status`. Every status has a complete run directory
+/// behind it: the tables, the envelopes and the summary are written at any of these ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// It ended as the scenario's `[end]` says (end time, flow at rest, steady), or when no
+    /// material was left in the domain.
+    Completed,
+    /// A guard of the solver stopped it with a diagnosis (`error` says which).
+    Failed,
+    /// It was asked to stop (`talus run` on SIGINT or SIGTERM) and stopped after the step in
+    /// progress.
+    Interrupted,
+}
+
+impl Status {
+    /// The word `summary.json` holds.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Completed => "completed",
+            Self::Failed => "failed",
+            Self::Interrupted => "interrupted",
+        }
+    }
+}
+
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 /// Particle counts.
@@ -260,7 +292,7 @@ impl Summary {
             path: path.to_path_buf(),
             cause: std::io::Error::other(e),
         })?;
-        std::fs::write(path, text + "\n").map_err(OutputError::at(path))
+        super::atomic::write(path, text + "\n")
     }
 
     /// Reads a summary as [`Summary::write`] wrote it.
@@ -269,8 +301,6 @@ impl Summary {
     }
 }
 
-/// Reads a number of the summary; `null`, which serde_json writes for NaN and ±∞, reads as
-/// NaN.
 /// Reads a number of the summary: `null`, which serde_json writes for NaN and ±∞, reads as
 /// NaN.
 pub(crate) use crate::math::real_from_json as real;
@@ -325,7 +355,7 @@ pub(crate) mod tests {
             scenario: "scenarios/flume.toml".into(),
             scenario_sha256: "0".repeat(64),
             title: "A flume".into(),
-            status: "failed".into(),
+            status: Status::Failed,
             stop_reason: "stopped by a guard: a particle left".into(),
             error: Some("a particle left".into()),
             steps: 12345,
@@ -473,5 +503,17 @@ pub(crate) mod tests {
             .join("\n");
         let e = Summary::from_json(&missing).unwrap_err();
         assert!(e.to_string().contains("missing field `stop_reason`"), "{e}");
+    }
+
+    #[test]
+    fn every_status_reads_back_and_an_unknown_one_does_not() {
+        let text = written(&sample());
+        assert!(text.contains("\"status\": \"failed\""), "{text}");
+        for status in [Status::Completed, Status::Failed, Status::Interrupted] {
+            let with = text.replacen("\"failed\"", &format!("\"{status}\""), 1);
+            assert_eq!(Summary::from_json(&with).unwrap().status, status);
+        }
+        let unknown = text.replacen("\"failed\"", "\"stopped\"", 1);
+        assert!(Summary::from_json(&unknown).is_err());
     }
 }

@@ -35,7 +35,7 @@ impl SnapshotWriter {
     pub fn write(&mut self, solver: &Solver) -> Result<PathBuf, OutputError> {
         let name = format!("snapshots/particles_{:05}.vtp", self.entries.len());
         let path = self.dir.join(&name);
-        std::fs::write(&path, vtp(solver)).map_err(OutputError::at(&path))?;
+        super::atomic::write(&path, vtp(solver))?;
         self.entries.push((solver.time(), name));
         let mut pvd = String::from(
             "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",
@@ -47,7 +47,7 @@ impl SnapshotWriter {
             );
         }
         pvd.push_str("  </Collection>\n</VTKFile>\n");
-        std::fs::write(&self.pvd, pvd).map_err(OutputError::at(&self.pvd))?;
+        super::atomic::write(&self.pvd, pvd)?;
         Ok(path)
     }
 }

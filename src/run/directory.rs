@@ -1,15 +1,42 @@
-//! The run directory: created at the start with `scenario.resolved.toml`; particle snapshots as
-//! the run goes; `envelopes.csv` and `summary.json` at the end. The measurement tables are
-//! written by [`super::observers`], into the same directory.
+//! The run directory: claimed at the start (created when missing; one that holds files only
+//! with `force`, which first removes what an earlier run wrote there), then
+//! `scenario.resolved.toml`; particle snapshots as the run goes; `envelopes.csv` and
+//! `summary.json` at the end. The measurement tables are written by [`super::observers`], into
+//! the same directory.
+//!
+//! [`WRITTEN`] lists every file a run (and its report) writes there, in one place: `force`
+//! removes those and nothing else, so that a user's own file beside them survives.
 
 use std::path::{Path, PathBuf};
 
+use super::RunError;
 use crate::measure::envelope::Envelopes;
 use crate::output::summary::Summary;
 use crate::output::vtk::SnapshotWriter;
-use crate::output::{OutputError, envelopes, resolved};
+use crate::output::{OutputError, atomic, envelopes, resolved};
 use crate::scenario::Scenario;
 use crate::sph::Solver;
+
+/// Every file a run and its report write into the run directory, relative to it (`/`
+/// between folder and name); `*` stands for any part of one name. The writers name these files
+/// where they create them; the test below runs a scene that writes every kind and fails on a
+/// file that is not matched here, or an entry that matched nothing.
+const WRITTEN: &[&str] = &[
+    "scenario.resolved.toml",
+    "timeseries.csv",
+    "structures.csv",
+    "face_pressure.csv",
+    "probes.csv",
+    "dead_zones.csv",
+    "velocity_profiles.csv",
+    "envelopes.csv",
+    "summary.json",
+    "particles.pvd",
+    "snapshots/particles_*.vtp",
+    "report.html",
+    "plots/*.png",
+    "plots/*.svg",
+];
 
 /// A run directory being written.
 pub(super) struct RunDirectory {
@@ -24,9 +51,14 @@ pub(super) struct RunDirectory {
 }
 
 impl RunDirectory {
-    /// Creates the directory (when missing) and writes the resolved scenario.
-    pub fn create(path: &Path, scenario: &Scenario, source: &Path) -> Result<Self, OutputError> {
-        std::fs::create_dir_all(path).map_err(OutputError::at(path))?;
+    /// Claims the directory (see [`claim`]) and writes the resolved scenario.
+    pub fn create(
+        path: &Path,
+        scenario: &Scenario,
+        source: &Path,
+        force: bool,
+    ) -> Result<Self, RunError> {
+        claim(path, force)?;
         let scenario_sha256 =
             resolved::write(&path.join("scenario.resolved.toml"), scenario, source)?;
         let snapshot_every = scenario.output.snapshot_every;
@@ -94,5 +126,222 @@ impl RunDirectory {
     pub fn write_end(&self, envelopes: &Envelopes, summary: &Summary) -> Result<(), OutputError> {
         envelopes::write(&self.path.join("envelopes.csv"), envelopes)?;
         summary.write(&self.path.join("summary.json"))
+    }
+}
+
+/// Makes `path` ready for one run: created when missing, taken as it is when empty. A directory
+/// that holds anything is refused, unless `force`: then every file of [`WRITTEN`] in it (and
+/// every temporary of one, left by a process killed while writing) is removed, and the folders
+/// of the list that this leaves empty; anything else is kept.
+fn claim(path: &Path, force: bool) -> Result<(), RunError> {
+    std::fs::create_dir_all(path).map_err(OutputError::at(path))?;
+    let mut entries = entry_names(path)?;
+    if entries.is_empty() {
+        return Ok(());
+    }
+    if !force {
+        entries.sort();
+        return Err(RunError::NotEmpty {
+            dir: path.to_path_buf(),
+            entries: entries.len(),
+            first: entries.swap_remove(0).to_string_lossy().into_owned(),
+        });
+    }
+    for folder in std::iter::once(None).chain(folders().map(Some)) {
+        let dir = folder.map_or_else(|| path.to_path_buf(), |f| path.join(f));
+        // A folder of the list, not through a link: a `plots` that links elsewhere is not the
+        // run's folder.
+        if folder.is_some() && !std::fs::symlink_metadata(&dir).is_ok_and(|m| m.is_dir()) {
+            continue;
+        }
+        for name in entry_names(&dir)? {
+            let file = dir.join(&name);
+            // A name that is not UTF-8 is none that talus writes.
+            let Some(name) = name.to_str() else {
+                continue;
+            };
+            let rel = folder.map_or_else(|| name.to_string(), |f| format!("{f}/{name}"));
+            if !file.is_dir() && is_written(&rel) {
+                std::fs::remove_file(&file).map_err(OutputError::at(&file))?;
+            }
+        }
+        if folder.is_some() && entry_names(&dir)?.is_empty() {
+            std::fs::remove_dir(&dir).map_err(OutputError::at(&dir))?;
+        }
+    }
+    Ok(())
+}
+
+/// The names in `dir`.
+fn entry_names(dir: &Path) -> Result<Vec<std::ffi::OsString>, OutputError> {
+    std::fs::read_dir(dir)
+        .and_then(|entries| entries.map(|e| e.map(|e| e.file_name())).collect())
+        .map_err(OutputError::at(dir))
+}
+
+/// The folders of [`WRITTEN`].
+fn folders() -> impl Iterator<Item = &'static str> {
+    let mut folders: Vec<&str> = WRITTEN
+        .iter()
+        .filter_map(|p| p.split_once('/').map(|(folder, _)| folder))
+        .collect();
+    folders.sort_unstable();
+    folders.dedup();
+    folders.into_iter()
+}
+
+/// Whether the file at `rel` (relative to the run directory, `/` between folder and name) is
+/// one a run writes, or the temporary of one.
+fn is_written(rel: &str) -> bool {
+    let (folder, name) = match rel.rsplit_once('/') {
+        Some((folder, name)) => (Some(folder), name),
+        None => (None, rel),
+    };
+    let name = atomic::completed(name).unwrap_or(name);
+    let rel = folder.map_or_else(|| name.to_string(), |f| format!("{f}/{name}"));
+    WRITTEN.iter().any(|pattern| matches(pattern, &rel))
+}
+
+/// Whether `rel` matches `pattern`, whose `*` stands for any part of one name.
+fn matches(pattern: &str, rel: &str) -> bool {
+    match pattern.split_once('*') {
+        None => pattern == rel,
+        Some((head, tail)) => {
+            rel.len() >= head.len() + tail.len()
+                && rel.starts_with(head)
+                && rel.ends_with(tail)
+                && !rel[head.len()..rel.len() - tail.len()].contains('/')
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::{WRITTEN, claim, is_written, matches};
+    use crate::output::atomic;
+    use crate::run::{RunError, RunOptions, run_scene};
+    use crate::scenario::{Scenario, Scene};
+
+    /// A scene that writes every kind of file (its header says which).
+    const EVERY_OUTPUT: &str = include_str!("../../tests/scenes/every_output.toml");
+
+    /// Every file under `dir`, relative to it with `/` between folders and name.
+    fn files(dir: &Path) -> Vec<String> {
+        let mut out = Vec::new();
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            let name = path.file_name().unwrap().to_str().unwrap().to_string();
+            if path.is_dir() {
+                out.extend(files(&path).into_iter().map(|f| format!("{name}/{f}")));
+            } else {
+                out.push(name);
+            }
+        }
+        out.sort();
+        out
+    }
+
+    fn touch(dir: &Path, rel: &str) {
+        let path = dir.join(rel);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, "x").unwrap();
+    }
+
+    #[test]
+    fn every_file_a_run_writes_is_on_the_list_and_force_removes_them_all() {
+        let dir = tempfile::tempdir().unwrap();
+        let source = Path::new("every_output.toml");
+        let scenario = Scenario::parse(EVERY_OUTPUT, source).unwrap();
+        let scene = Scene::build(scenario, source).unwrap();
+        let options = RunOptions {
+            out_dir: dir.path().to_path_buf(),
+            threads: 1,
+            force: false,
+            interrupt: None,
+        };
+        let outcome = run_scene(scene, &options, &mut |_, _| {}).unwrap();
+        assert!(outcome.failure.is_none());
+        crate::output::report::write(dir.path()).unwrap();
+        let written = files(dir.path());
+        for file in &written {
+            assert!(is_written(file), "{file} is written but not on WRITTEN");
+            let name = file.rsplit('/').next().unwrap();
+            assert_eq!(atomic::completed(name), None, "{file}: a temporary is left");
+        }
+        for pattern in WRITTEN {
+            assert!(
+                written.iter().any(|f| matches(pattern, f)),
+                "{pattern} is on WRITTEN but the scene wrote no such file: {written:?}"
+            );
+        }
+        // Refused as it is; with force, nothing is left, the folders included.
+        match claim(dir.path(), false) {
+            Err(RunError::NotEmpty {
+                dir: d, entries, ..
+            }) => {
+                assert_eq!(d, dir.path());
+                assert_eq!(entries, std::fs::read_dir(dir.path()).unwrap().count());
+            }
+            other => panic!("expected NotEmpty, got {other:?}"),
+        }
+        claim(dir.path(), true).unwrap();
+        assert_eq!(files(dir.path()), Vec::<String>::new());
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+
+    #[test]
+    fn force_keeps_every_file_that_is_not_a_runs() {
+        let dir = tempfile::tempdir().unwrap();
+        let ours = [
+            "summary.json",
+            ".summary.json.tmp",
+            "probes.csv",
+            "snapshots/particles_00007.vtp",
+            "snapshots/.particles_00008.vtp.tmp",
+            "plots/front.png",
+            "plots/.front.svg.tmp",
+        ];
+        let theirs = [
+            "notes.txt",
+            "summary.json.bak",
+            ".tmp",
+            "mine/summary.json",
+            "plots/mine.txt",
+            "plots/old/front.png",
+            "snapshots/particles.vtp.orig",
+        ];
+        for rel in ours.iter().chain(&theirs) {
+            touch(dir.path(), rel);
+        }
+        let e = claim(dir.path(), false).unwrap_err();
+        let shown = e.to_string();
+        assert!(
+            shown.contains(&dir.path().display().to_string())
+                && shown.contains(".summary.json.tmp"),
+            "{shown}"
+        );
+        claim(dir.path(), true).unwrap();
+        let mut kept = theirs.map(String::from).to_vec();
+        kept.sort();
+        assert_eq!(files(dir.path()), kept);
+    }
+
+    #[test]
+    fn a_pattern_stands_for_one_name_only() {
+        assert!(matches(
+            "snapshots/particles_*.vtp",
+            "snapshots/particles_00003.vtp"
+        ));
+        assert!(!matches(
+            "snapshots/particles_*.vtp",
+            "snapshots/particles.vtp"
+        ));
+        assert!(matches("plots/*.png", "plots/a.png"));
+        assert!(!matches("plots/*.png", "plots/old/a.png"));
+        assert!(!matches("summary.json", "mine/summary.json"));
+        assert!(is_written("plots/.a.png.tmp"));
+        assert!(!is_written("mine/.summary.json.tmp"));
     }
 }

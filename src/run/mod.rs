@@ -7,7 +7,13 @@
 //! - `envelopes.csv`: largest speed and flow depth along the path, written at the end;
 //! - `summary.json`: headline numbers, written at the end, also when the run fails.
 //!
-//! Rows and snapshots are written as the run goes, so a run that stops keeps them.
+//! Rows and snapshots are written as the run goes, so a run that stops keeps them; every file
+//! written in one go is written whole or not at all ([`crate::output::atomic`]). A run directory
+//! holds one run: one that holds files is refused unless [`RunOptions::force`].
+//!
+//! A run can be asked to stop ([`RunOptions::interrupt`]): it stops after the step in progress
+//! and ends as at any other stop, with everything written and the status `interrupted`. The
+//! library installs no signal handler; the command line sets the flag on SIGINT and SIGTERM.
 //!
 //! The stages, one module each: `directory` makes the run directory; the loop here steps the
 //! solver from one output time to the next; `observers` and `structures` measure the state at
@@ -21,6 +27,8 @@ mod structures;
 mod summarise;
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use self::directory::RunDirectory;
@@ -41,6 +49,14 @@ pub struct RunOptions {
     pub out_dir: PathBuf,
     /// Worker threads; 0 lets rayon choose (all cores).
     pub threads: usize,
+    /// Whether a run directory that already holds files is taken: the files a run writes there
+    /// are removed first, every other file is kept. Without it such a directory is
+    /// [`RunError::NotEmpty`], so that one run's files are never mixed with another's.
+    pub force: bool,
+    /// When set to `true` (from any thread, or a signal handler), the run stops after the step
+    /// in progress and ends with the status `interrupted`, everything written. `None`: it runs
+    /// to its end.
+    pub interrupt: Option<Arc<AtomicBool>>,
 }
 
 /// Why a run could not be made.
@@ -52,6 +68,18 @@ pub enum RunError {
     /// An output could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// The run directory already holds files and [`RunOptions::force`] is not set.
+    #[error(
+        "the run directory {dir} is not empty ({entries} entries, the first {first:?}): a run directory holds one run's files"
+    )]
+    NotEmpty {
+        /// The run directory.
+        dir: PathBuf,
+        /// How many entries it holds.
+        entries: usize,
+        /// The first of them by name.
+        first: String,
+    },
     /// The thread pool could not start.
     #[error("cannot start {threads} worker threads: {message}")]
     Threads {
@@ -112,7 +140,8 @@ fn run_in_pool(
         derived,
         release_top,
     } = scene;
-    let mut dir = RunDirectory::create(&options.out_dir, &scenario, &source)?;
+    let mut dir = RunDirectory::create(&options.out_dir, &scenario, &source, options.force)?;
+    let interrupt = options.interrupt.as_deref();
     let (t_end, interval) = (scenario.end.time, scenario.output.interval);
     let stop = Stop::new(&scenario.end);
     let initial_mass = released_mass(&solver);
@@ -130,11 +159,18 @@ fn run_in_pool(
             records: &observers.records,
             failure: failure.as_ref(),
         });
-        if let Some(reason) = stop.check(&solver, output) {
+        if let Some(reason) = stop.check(&solver, output, asked_to_stop(interrupt)) {
             break reason;
         }
         let target = ((rows + 1) as Real * interval).min(t_end);
-        failure = step_to(&mut solver, target, t_end, &mut particle_steps, progress);
+        failure = step_to(
+            &mut solver,
+            target,
+            t_end,
+            interrupt,
+            &mut particle_steps,
+            progress,
+        );
         rows += 1;
         peak.sample(&solver);
         observers.observe(&solver)?;
@@ -181,12 +217,20 @@ fn released_mass(solver: &Solver) -> Real {
         + 0.0 // an empty sum is −0
 }
 
+/// Whether the run was asked to stop.
+fn asked_to_stop(interrupt: Option<&AtomicBool>) -> bool {
+    interrupt.is_some_and(|flag| flag.load(Ordering::Relaxed))
+}
+
 /// Steps the solver up to the output time `target` (s), counting particle-steps and calling
-/// `progress` every 64 steps and at the end; the guard's diagnosis when a step fails.
+/// `progress` every 64 steps and at the end; the guard's diagnosis when a step fails. It stops
+/// early when `interrupt` is set, after a whole step: at least one, so that the row measured
+/// after it is at a new time.
 fn step_to(
     solver: &mut Solver,
     target: Real,
     t_end: Real,
+    interrupt: Option<&AtomicBool>,
     particle_steps: &mut u64,
     progress: &mut (dyn FnMut(Real, Real) + Send),
 ) -> Option<SolverError> {
@@ -205,6 +249,9 @@ fn step_to(
         if since_progress == 64 {
             progress(solver.time(), t_end);
             since_progress = 0;
+        }
+        if asked_to_stop(interrupt) {
+            break;
         }
     }
     progress(solver.time(), t_end);

@@ -5,6 +5,7 @@ use std::fmt;
 
 use crate::math::Real;
 use crate::measure::FlowRecord;
+use crate::output::summary::Status;
 use crate::scenario::schema::EndCondition;
 use crate::sph::{Solver, SolverError};
 
@@ -28,6 +29,22 @@ pub(super) enum StopReason {
     },
     /// Every particle was slower than `speed` (m/s) at `time` (s).
     Rest { speed: Real, time: Real },
+    /// The run was asked to stop (its `RunOptions::interrupt` was set) and stopped after the
+    /// step in progress, at `time` (s).
+    Interrupted { time: Real },
+}
+
+impl StopReason {
+    /// The status a run that stopped for this reason ends with.
+    pub fn status(&self) -> Status {
+        match self {
+            Self::Guard(_) => Status::Failed,
+            Self::Interrupted { .. } => Status::Interrupted,
+            Self::Emptied | Self::EndTime(_) | Self::Steady { .. } | Self::Rest { .. } => {
+                Status::Completed
+            }
+        }
+    }
 }
 
 impl fmt::Display for StopReason {
@@ -52,6 +69,10 @@ impl fmt::Display for StopReason {
             Self::Rest { speed, time } => write!(
                 f,
                 "flow at rest: every particle slower than end.rest_speed = {speed} m/s at t = {time} s"
+            ),
+            Self::Interrupted { time } => write!(
+                f,
+                "interrupted at t = {time:.4} s: asked to stop, it stopped after the step in progress"
             ),
         }
     }
@@ -78,8 +99,14 @@ impl Stop {
 
     /// Why the run stops now, if it does. `output` is `None` at the start, which is never a
     /// guard's stop, steady or at rest; an output time is checked in the order guard, steady,
-    /// rest, then empty domain and end time.
-    pub fn check(&self, solver: &Solver, output: Option<Output>) -> Option<StopReason> {
+    /// rest, then empty domain and end time. `interrupted` (the run was asked to stop) comes
+    /// last: a run asked to stop just as it met its own end says that end.
+    pub fn check(
+        &self,
+        solver: &Solver,
+        output: Option<Output>,
+        interrupted: bool,
+    ) -> Option<StopReason> {
         if let Some(out) = output {
             if let Some(e) = out.failure {
                 return Some(StopReason::Guard(e.to_string()));
@@ -95,7 +122,12 @@ impl Stop {
             return Some(StopReason::Emptied);
         }
         let t_end = self.end.time;
-        (solver.time() >= t_end * (1.0 - 1e-12)).then_some(StopReason::EndTime(t_end))
+        if solver.time() >= t_end * (1.0 - 1e-12) {
+            return Some(StopReason::EndTime(t_end));
+        }
+        interrupted.then(|| StopReason::Interrupted {
+            time: solver.time(),
+        })
     }
 
     /// Steady: compared with the last record at least a window before `r`.
@@ -159,6 +191,22 @@ mod tests {
         assert_eq!(
             StopReason::Emptied.to_string(),
             "all material left the domain"
+        );
+        assert_eq!(
+            StopReason::Interrupted { time: 1.25 }.to_string(),
+            "interrupted at t = 1.2500 s: asked to stop, it stopped after the step in progress"
+        );
+    }
+
+    #[test]
+    fn each_reason_ends_with_its_status() {
+        use crate::output::summary::Status;
+        assert_eq!(StopReason::EndTime(4.0).status(), Status::Completed);
+        assert_eq!(StopReason::Emptied.status(), Status::Completed);
+        assert_eq!(StopReason::Guard("x".into()).status(), Status::Failed);
+        assert_eq!(
+            StopReason::Interrupted { time: 1.0 }.status(),
+            Status::Interrupted
         );
     }
 }

@@ -41,12 +41,7 @@ pub(super) fn summary(end: Ending) -> Summary {
         scenario: end.source.display().to_string(),
         scenario_sha256: end.scenario_sha256.to_string(),
         title: scenario.title.clone(),
-        status: if end.failure.is_some() {
-            "failed"
-        } else {
-            "completed"
-        }
-        .into(),
+        status: end.stop_reason.status(),
         stop_reason: end.stop_reason.to_string(),
         error: end.failure.map(|e| e.to_string()),
         steps: solver.steps(),

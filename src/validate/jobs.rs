@@ -7,8 +7,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::{ValidateError, Validator};
 use crate::math::Real;
-use crate::output::OutputError;
 use crate::output::report::Table;
+use crate::output::{OutputError, atomic};
 use crate::run::{RunOptions, run_scene};
 use crate::scenario::{Scenario, Scene};
 
@@ -106,7 +106,7 @@ impl Validator {
         let scene_dir = self.dir.join("runs").join(name);
         std::fs::create_dir_all(&scene_dir).map_err(OutputError::at(&scene_dir))?;
         let path = scene_dir.join("scenario.toml");
-        std::fs::write(&path, toml).map_err(OutputError::at(&path))?;
+        atomic::write(&path, toml)?;
         let scenario = Scenario::parse(toml, &path).map_err(|e| err(e.to_string()))?;
         let mut scene = Scene::build(scenario, &path).map_err(|e| err(e.to_string()))?;
         init(&mut scene.solver);
@@ -115,6 +115,10 @@ impl Validator {
             &RunOptions {
                 out_dir: scene_dir.clone(),
                 threads,
+                // The case's own folder, holding the scenario just written: a validation run
+                // again into the same directory replaces the earlier run's files.
+                force: true,
+                interrupt: None,
             },
             &mut |_, _| {},
         )

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use super::{Check, ValidateError, Validator};
 use crate::math::Real;
-use crate::output::OutputError;
 use crate::output::plot::Chart;
+use crate::output::{OutputError, atomic};
 
 impl Validator {
     /// With more than one resolution, the check that the error (`(Δx, |error|)`, coarsest
@@ -96,9 +96,9 @@ impl Validator {
             let _ = writeln!(md, "![{caption}](plots/{stem}.png)\n");
         }
         let csv_path = self.dir.join("validation.csv");
-        std::fs::write(&csv_path, csv).map_err(OutputError::at(&csv_path))?;
+        atomic::write(&csv_path, csv)?;
         let path = self.dir.join("validation.md");
-        std::fs::write(&path, md).map_err(OutputError::at(&path))?;
+        atomic::write(&path, md)?;
         Ok(path)
     }
 }

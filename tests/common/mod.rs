@@ -20,6 +20,8 @@ pub fn run(toml: &str, threads: usize) -> (RunOutcome, tempfile::TempDir) {
     let opts = RunOptions {
         out_dir: dir.path().to_path_buf(),
         threads,
+        force: false,
+        interrupt: None,
     };
     let outcome = run_scene(scene(toml), &opts, &mut |_, _| {}).expect("run");
     (outcome, dir)

@@ -8,7 +8,7 @@ use serde_json::Value;
 
 use super::Table;
 use crate::math::Real;
-use crate::output::summary::{StructureSummary, Summary};
+use crate::output::summary::{Status, StructureSummary, Summary};
 
 /// The report's section headings, in order: the report holds each of them.
 pub const SECTIONS: [&str; 8] = [
@@ -78,9 +78,17 @@ fn head(summary: &Summary) -> String {
         esc(&summary.talus_version),
         esc(&summary.scenario),
         esc(&summary.scenario_sha256),
-        esc(&summary.status),
+        summary.status,
         esc(&summary.stop_reason)
     );
+    if summary.status == Status::Interrupted {
+        // The numbers read as those of a finished run otherwise.
+        let _ = writeln!(
+            h,
+            "<p class=\"warn\">The run was interrupted at t = {:.4} s, before its end condition: every result below covers the time simulated until then only.</p>",
+            summary.end_time_s
+        );
+    }
     h
 }
 

@@ -92,7 +92,7 @@ pub fn write(dir: &Path) -> Result<ReportFiles, ReportError> {
     }
     let html = html::html(&summary, &resolved, &figures, tables.probes.as_ref());
     let html_path = dir.join("report.html");
-    std::fs::write(&html_path, html).map_err(OutputError::at(&html_path))?;
+    super::atomic::write(&html_path, html)?;
     Ok(ReportFiles {
         html: html_path,
         plots: files,
@@ -156,6 +156,22 @@ mod tests {
         ] {
             assert!(html.contains(shown), "the report lacks {shown}");
         }
+    }
+
+    #[test]
+    fn an_interrupted_run_is_reported_as_one() {
+        let mut summary = sample();
+        summary.status = crate::output::summary::Status::Interrupted;
+        summary.stop_reason = "interrupted at t = 3 s".into();
+        summary.error = None;
+        let dir = run_dir(&written(&summary));
+        let html = std::fs::read_to_string(write(dir.path()).unwrap().html).unwrap();
+        assert!(html.contains("Status: <b>interrupted</b> (interrupted at t = 3 s)"));
+        assert!(html.contains("The run was interrupted at t = 3.0000 s, before its end condition"));
+        // A finished run carries no such warning.
+        let finished = run_dir(&written(&sample()));
+        let html = std::fs::read_to_string(write(finished.path()).unwrap().html).unwrap();
+        assert!(!html.contains("was interrupted"));
     }
 
     #[test]
