@@ -12,10 +12,10 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::math::Real;
-use crate::output::OutputError;
 use crate::output::plot::{Chart, Series};
 use crate::output::report::Table;
 use crate::output::summary::Summary;
+use crate::output::{OutputError, atomic};
 use crate::run::{RunOptions, run_scene};
 use crate::scenario::schema::ReferenceConfig;
 use crate::scenario::{Scenario, Scene};
@@ -300,6 +300,10 @@ fn run_one(
         &RunOptions {
             out_dir: dir.to_path_buf(),
             threads,
+            // The study's own folder for this run: a study run again into the same
+            // directory replaces it.
+            force: true,
+            interrupt: None,
         },
         &mut |_, _| {},
     )
@@ -434,7 +438,7 @@ fn write_csv(c: &Convergence, dir: &Path, scenario: &Path) -> Result<(), Converg
         csv.push('\n');
     }
     let path = dir.join("convergence.csv");
-    std::fs::write(&path, csv).map_err(OutputError::at(&path))?;
+    atomic::write(&path, csv)?;
     Ok(())
 }
 
@@ -466,7 +470,7 @@ fn write_md(
     }
     md.push_str("\n![error against wall time](convergence.png)\n");
     let path = dir.join("convergence.md");
-    std::fs::write(&path, md).map_err(OutputError::at(&path))?;
+    atomic::write(&path, md)?;
     Ok(())
 }
 
