@@ -16,7 +16,7 @@ use crate::output::plot::{Chart, Series};
 use crate::output::report::Table;
 use crate::output::summary::Summary;
 use crate::output::{OutputError, atomic};
-use crate::run::{RunOptions, run_scene};
+use crate::run::run_into_own_folder;
 use crate::scenario::schema::ReferenceConfig;
 use crate::scenario::{Scenario, Scene};
 
@@ -295,19 +295,7 @@ fn run_one(
     // Files named in the scenario are relative to it, as `talus run` reads them.
     scenario.resolve_files(source.parent().unwrap_or(Path::new(".")));
     let scene = Scene::build(scenario, source).map_err(|e| err(e.to_string()))?;
-    let outcome = run_scene(
-        scene,
-        &RunOptions {
-            out_dir: dir.to_path_buf(),
-            threads,
-            // The study's own folder for this run: a study run again into the same
-            // directory replaces it.
-            force: true,
-            interrupt: None,
-        },
-        &mut |_, _| {},
-    )
-    .map_err(|e| err(e.to_string()))?;
+    let outcome = run_into_own_folder(scene, dir, threads).map_err(|e| err(e.to_string()))?;
     if let Some(f) = outcome.failure {
         return Err(err(format!("the run stopped: {f}")));
     }

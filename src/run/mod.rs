@@ -109,6 +109,22 @@ pub fn prepare(path: &Path) -> Result<Scene, ScenarioError> {
     Scene::build(scenario, path)
 }
 
+/// Runs `scene` quietly into `dir`, a folder of the caller's own (a study's or a validation
+/// case's): a run again into it replaces the earlier run's files.
+pub fn run_into_own_folder(
+    scene: Scene,
+    dir: &Path,
+    threads: usize,
+) -> Result<RunOutcome, RunError> {
+    let options = RunOptions {
+        out_dir: dir.to_path_buf(),
+        threads,
+        force: true,
+        interrupt: None,
+    };
+    run_scene(scene, &options, &mut |_, _| {})
+}
+
 /// Runs `scene`, calling `progress(t, t_end)` now and then.
 pub fn run_scene(
     scene: Scene,

@@ -9,7 +9,7 @@ use super::{ValidateError, Validator};
 use crate::math::Real;
 use crate::output::report::Table;
 use crate::output::{OutputError, atomic};
-use crate::run::{RunOptions, run_scene};
+use crate::run::run_into_own_folder;
 use crate::scenario::{Scenario, Scene};
 
 /// Summary and records of one run.
@@ -110,19 +110,9 @@ impl Validator {
         let scenario = Scenario::parse(toml, &path).map_err(|e| err(e.to_string()))?;
         let mut scene = Scene::build(scenario, &path).map_err(|e| err(e.to_string()))?;
         init(&mut scene.solver);
-        let outcome = run_scene(
-            scene,
-            &RunOptions {
-                out_dir: scene_dir.clone(),
-                threads,
-                // The case's own folder, holding the scenario just written: a validation run
-                // again into the same directory replaces the earlier run's files.
-                force: true,
-                interrupt: None,
-            },
-            &mut |_, _| {},
-        )
-        .map_err(|e| err(e.to_string()))?;
+        // The case's own folder holds the scenario just written beside the run's files.
+        let outcome =
+            run_into_own_folder(scene, &scene_dir, threads).map_err(|e| err(e.to_string()))?;
         if let Some(f) = outcome.failure {
             return Err(err(format!("the run stopped: {f}")));
         }
