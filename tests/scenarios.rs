@@ -1,10 +1,10 @@
 //! Every scenario shipped in `scenarios/` parses and builds its scene (terrain, walls,
 //! particles, structures, stations), so a user's first `talus run` of one cannot fail on the
-//! file itself.
+//! file itself; and the short ones give the same bytes at 1, 2 and 4 threads.
 
 use std::path::Path;
 
-use talus::run::prepare;
+use talus::run::{RunOptions, prepare, run_scene};
 
 #[test]
 fn every_shipped_scenario_builds() {
@@ -27,4 +27,84 @@ fn every_shipped_scenario_builds() {
     }
     // The seven shipped at the time of writing; a scenario removed by mistake shows here.
     assert!(built.len() >= 7, "{built:?}");
+}
+
+/// The first `seconds` of a shipped scenario at 1, 2 and 4 threads: every table and snapshot
+/// byte for byte the same (summary.json differs only in its wall time and thread count). The
+/// passes sum over neighbours in a fixed order and reduce in fixed shares, so the thread count
+/// must not show in any result; a reduction in thread order would.
+fn same_at_every_thread_count(name: &str, seconds: f64) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(format!("{name}.toml"));
+    let mut outputs = Vec::new();
+    for threads in [1, 2, 4] {
+        let mut scene = prepare(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+        scene.scenario.end.time = seconds;
+        let dir = tempfile::tempdir().expect("temp dir");
+        let options = RunOptions {
+            out_dir: dir.path().to_path_buf(),
+            threads,
+            force: false,
+            interrupt: None,
+        };
+        let outcome = run_scene(scene, &options, &mut |_, _| {}).expect("runs");
+        assert!(outcome.failure.is_none(), "{name}: {:?}", outcome.failure);
+        let mut files = Vec::new();
+        for entry in walk(dir.path()) {
+            let rel = entry.strip_prefix(dir.path()).unwrap().to_path_buf();
+            let keep = rel.extension().is_some_and(|e| e == "csv" || e == "vtp");
+            if keep {
+                files.push((rel, std::fs::read(&entry).unwrap()));
+            }
+        }
+        files.sort();
+        assert!(files.len() >= 3, "{name}: only {files:?} written");
+        outputs.push((threads, files, outcome.summary.steps));
+    }
+    let (_, base, steps) = &outputs[0];
+    for (threads, files, s) in &outputs[1..] {
+        assert_eq!(s, steps, "{name}: steps at {threads} threads");
+        assert_eq!(
+            files.len(),
+            base.len(),
+            "{name}: files at {threads} threads"
+        );
+        for ((path, a), (_, b)) in base.iter().zip(files) {
+            assert!(
+                a == b,
+                "{name}: {} differs at {threads} threads",
+                path.display()
+            );
+        }
+    }
+}
+
+/// Every file below `dir`.
+fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
+}
+
+#[test]
+fn granular_slope_is_the_same_at_1_2_and_4_threads() {
+    same_at_every_thread_count("granular_slope", 0.3);
+}
+
+#[test]
+fn fed_flume_with_a_weir_is_the_same_at_1_2_and_4_threads() {
+    same_at_every_thread_count("lachamp2002_flume_inflow", 0.1);
+}
+
+#[test]
+fn dam_break_is_the_same_at_1_2_and_4_threads() {
+    same_at_every_thread_count("dam_break_water", 0.05);
 }
