@@ -122,6 +122,19 @@ fn bad_grids_say_what_is_wrong() {
     );
     let m = msg("ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n4 x 6\n");
     assert!(m.contains("line 7") && m.contains("`x`"), "{m}");
+    // A header that lies about its rows: 3 × 4 declared, the file's rows are 4 wide (the total,
+    // 12, matches, so a count alone reads it with every row shifted).
+    let m = msg(
+        "ncols 3\nnrows 4\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3 4\n5 6 7 8\n9 10 11 12\n",
+    );
+    assert!(m.contains("line 6") && m.contains("ncols = 3"), "{m}");
+    // A row wrapped over two lines is a layout some writers use, and is read.
+    let g = ascii_grid::parse(
+        "ncols 4\nnrows 2\nxllcenter 0\nyllcenter 0\ncellsize 1\n1 2\n3 4\n5 6\n7 8\n",
+        "wrapped.asc",
+    )
+    .unwrap();
+    assert_eq!(g.z, vec![5.0, 6.0, 7.0, 8.0, 1.0, 2.0, 3.0, 4.0]);
     let e = read_dem(Path::new("missing.asc")).unwrap_err().to_string();
     assert!(e.contains("missing.asc"), "{e}");
 }

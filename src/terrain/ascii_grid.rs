@@ -58,7 +58,8 @@ pub fn parse(text: &str, origin: &str) -> Result<Grid, TerrainError> {
     let mut count = 0usize;
     let mut last_line = 0;
     for (k, line) in lines {
-        for tok in line.split_whitespace() {
+        let mut tokens = line.split_whitespace().peekable();
+        while let Some(tok) = tokens.next() {
             let v: Real = tok
                 .parse()
                 .map_err(|_| err(k + 1, format!("expected a number, found `{tok}`")))?;
@@ -73,6 +74,18 @@ pub fn parse(text: &str, origin: &str) -> Result<Grid, TerrainError> {
             let row = nrows - 1 - row_from_north;
             z[row * ncols + col] = if Some(v) == h.nodata { Real::NAN } else { v };
             count += 1;
+            // A row ends at the end of a line (a writer may wrap a row over several lines, but
+            // never starts the next row on the same line): a row boundary inside a line means
+            // the header's ncols is not the file's.
+            if count.is_multiple_of(ncols) && tokens.peek().is_some() {
+                return Err(err(
+                    k + 1,
+                    format!(
+                        "row {} ends inside this line: the header's ncols = {ncols} does not match the rows of the file",
+                        count / ncols
+                    ),
+                ));
+            }
         }
         last_line = k + 1;
     }
