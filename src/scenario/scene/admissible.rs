@@ -2,6 +2,7 @@
 //! error naming the key, or a named warning kept in the derived numerics (printed at the start
 //! of a run, in `summary.json` and in the report). Nothing here is silently rounded.
 
+use super::inflow::inlet_rows;
 use super::{InflowDerived, Source};
 use crate::math::Real;
 use crate::scenario::ScenarioError;
@@ -72,7 +73,7 @@ pub(super) fn check_placement(
         }
     }
     if let Some(f) = &scenario.inflow {
-        let rows = (f.thickness / dx).round().max(1.0);
+        let rows = inlet_rows(f.thickness, dx) as Real;
         let carried = rows * dx;
         if carried > 2.0 * f.thickness {
             return Err(src.invalid(format!(

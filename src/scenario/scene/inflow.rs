@@ -70,7 +70,7 @@ impl Site<'_> {
             return Ok(None);
         };
         let profile = self.profile;
-        let rows = ((f.thickness / dx).round() as usize).max(1);
+        let rows = inlet_rows(f.thickness, dx);
         let k = profile.segment_at(s_in);
         let (a, b) = (profile.vertex(k), profile.vertex(k + 1));
         let along = (b - a).normalize();
@@ -105,4 +105,10 @@ impl Site<'_> {
         *z_hi = z_hi.max(z + inlet.depth() + dx);
         Ok(Some(inlet))
     }
+}
+
+/// The particle rows that carry an inlet `thickness` (m) deep at spacing `dx` (m): the nearest
+/// whole number, at least one.
+pub(super) fn inlet_rows(thickness: Real, dx: Real) -> usize {
+    ((thickness / dx).round() as usize).max(1)
 }
