@@ -26,6 +26,9 @@ struct Cli {
 enum Command {
     /// Run a scenario and write its results to a run directory.
     Run(cli::run::RunArgs),
+    /// Continue a stopped run (Ctrl-C, SIGTERM, or killed after a checkpoint) from its
+    /// checkpoint to its end, bitwise as it would have ended without the stop.
+    Resume(cli::run::ResumeArgs),
     /// Measure solver throughput (particle-steps per second, wall seconds per simulated second,
     /// bytes per particle) on a water dam break and a granular flume block, as CSV on stdout.
     Bench(cli::bench::BenchArgs),
@@ -45,6 +48,7 @@ enum Command {
 fn main() -> ExitCode {
     let result = match Cli::parse().command {
         Command::Run(args) => cli::run::run(args),
+        Command::Resume(args) => cli::run::resume(args),
         Command::Bench(args) => cli::bench::bench(args),
         Command::Converge(args) => cli::converge::converge(args),
         Command::Validate(args) => cli::validate::validate(args),

@@ -288,26 +288,28 @@ fn a_run_directory_holds_one_run_and_force_keeps_the_users_files() {
     );
 }
 
-/// Sends `signal` (`-INT`, `-TERM`) to a run of a scene that would go on for a long time, once
-/// it has written a few rows: the run stops after its step, writes every result with the status
-/// `interrupted` and exits 130; `talus report` then reads it. Every wait is bounded.
+/// Starts `talus run SCENARIO -o OUT` (and `extra` arguments) in `dir`, sends it `signal`
+/// (`-INT`, `-TERM`) once it has written three rows and waits for it to exit: its exit status
+/// and stderr. No summary exists before the signal. Every wait is bounded.
 #[cfg(unix)]
-fn interrupt_a_run(signal: &str) {
+fn signal_a_run(
+    dir: &Path,
+    scenario: &str,
+    out: &str,
+    extra: &[&str],
+    signal: &str,
+) -> (std::process::ExitStatus, String) {
     use std::io::Read as _;
     use std::time::{Duration, Instant};
-    let dir = tempfile::tempdir().unwrap();
-    let long = TINY
-        .replace("time = 0.05", "time = 1000.0")
-        .replace("snapshot_every = 2", "snapshot_every = 20");
-    write(dir.path(), "long.toml", &long);
     let mut child = Command::new(env!("CARGO_BIN_EXE_talus"))
-        .args(["run", "long.toml", "-o", "out", "--threads", "1"])
-        .current_dir(dir.path())
+        .args(["run", scenario, "-o", out])
+        .args(extra)
+        .current_dir(dir)
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("talus starts");
-    let run = dir.path().join("out");
+    let run = dir.join(out);
     let started = Instant::now();
     let rows = |run: &Path| {
         std::fs::read_to_string(run.join("timeseries.csv"))
@@ -319,7 +321,7 @@ fn interrupt_a_run(signal: &str) {
             let _ = child.kill();
             panic!("the run did not get going ({} rows)", rows(&run));
         }
-        std::thread::sleep(Duration::from_millis(50));
+        std::thread::sleep(Duration::from_millis(20));
     }
     assert!(
         !run.join("summary.json").exists(),
@@ -346,6 +348,22 @@ fn interrupt_a_run(signal: &str) {
         .unwrap()
         .read_to_string(&mut stderr)
         .unwrap();
+    (status, stderr)
+}
+
+/// Sends `signal` to a run of a scene that would go on for a long time: the run stops after
+/// its step, writes every result with the status `interrupted` and exits 130; `talus report`
+/// then reads it.
+#[cfg(unix)]
+fn interrupt_a_run(signal: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let long = TINY
+        .replace("time = 0.05", "time = 1000.0")
+        .replace("snapshot_every = 2", "snapshot_every = 20");
+    write(dir.path(), "long.toml", &long);
+    let (status, stderr) =
+        signal_a_run(dir.path(), "long.toml", "out", &["--threads", "1"], signal);
+    let run = dir.path().join("out");
     assert_eq!(status.code(), Some(130), "{signal}: {stderr}");
     assert!(
         stderr.contains("the run was interrupted at t = "),
@@ -397,6 +415,66 @@ fn sigint_stops_a_run_that_then_writes_everything_and_exits_130() {
 #[test]
 fn sigterm_stops_a_run_as_sigint_does() {
     interrupt_a_run("-TERM");
+}
+
+/// A run stopped by SIGINT leaves a checkpoint; `talus resume` takes it to the end, at another
+/// thread count, and every table and snapshot is byte for byte the run made in one go.
+#[cfg(unix)]
+#[test]
+fn talus_resume_ends_a_run_stopped_by_sigint_as_the_run_in_one_go() {
+    let dir = tempfile::tempdir().unwrap();
+    // About 2.5 s of wall time in one go: long enough to be stopped after three rows.
+    let scene = TINY
+        .replace("time = 0.05", "time = 3.0")
+        .replace("snapshot_every = 2", "snapshot_every = 20");
+    write(dir.path(), "scene.toml", &scene);
+    let whole = talus(
+        &["run", "scene.toml", "-o", "whole", "-q", "--no-report"],
+        dir.path(),
+    );
+    assert!(whole.status.success());
+    let extra = ["--threads", "1", "--checkpoint-every", "0.5", "--no-report"];
+    let (status, stderr) = signal_a_run(dir.path(), "scene.toml", "parts", &extra, "-INT");
+    assert_eq!(status.code(), Some(130), "{stderr}");
+    assert!(
+        stderr.contains("`talus resume parts` continues it"),
+        "{stderr}"
+    );
+    let parts = dir.path().join("parts");
+    assert!(parts.join("checkpoint.bin").exists());
+    let resumed = talus(
+        &["resume", "parts", "--threads", "2", "--no-report"],
+        dir.path(),
+    );
+    let said = String::from_utf8_lossy(&resumed.stderr);
+    assert!(resumed.status.success(), "{said}");
+    assert!(said.contains("resuming parts (scene.toml) from its checkpoint at t = "));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(parts.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["status"], "completed");
+    assert_eq!(summary["run"]["resumes"], 1);
+    assert!(!parts.join("checkpoint.bin").exists());
+    let snapshots: Vec<String> = std::fs::read_dir(dir.path().join("whole/snapshots"))
+        .unwrap()
+        .map(|e| format!("snapshots/{}", e.unwrap().file_name().to_string_lossy()))
+        .collect();
+    assert!(snapshots.len() > 2);
+    let tables = [
+        "timeseries.csv",
+        "structures.csv",
+        "envelopes.csv",
+        "particles.pvd",
+    ];
+    for file in tables.iter().map(|t| t.to_string()).chain(snapshots) {
+        let a = std::fs::read(dir.path().join("whole").join(&file)).unwrap();
+        let b = std::fs::read(parts.join(&file)).unwrap();
+        assert!(a == b, "{file} differs");
+    }
+    // Nothing left to resume.
+    let again = talus(&["resume", "parts"], dir.path());
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("wrote no checkpoint"));
 }
 
 /// Runs `talus run` on a scenario text and returns (exit code, stderr).

@@ -47,6 +47,7 @@ fn same_at_every_thread_count(name: &str, seconds: f64) {
             threads,
             force: false,
             interrupt: None,
+            checkpoint_every: None,
         };
         let outcome = run_scene(scene, &options, &mut |_, _| {}).expect("runs");
         assert!(outcome.failure.is_none(), "{name}: {:?}", outcome.failure);

@@ -108,7 +108,10 @@ impl From<RunError> for CliError {
     fn from(e: RunError) -> Self {
         match e {
             // A run directory in use is a choice of the user's, like the scenario.
-            RunError::Scenario(_) | RunError::NotEmpty { .. } => Self::Input(e.into()),
+            // So is the run to resume (a missing, damaged or changed checkpoint or scenario).
+            RunError::Scenario(_) | RunError::NotEmpty { .. } | RunError::Checkpoint(_) => {
+                Self::Input(e.into())
+            }
             // A thread pool that cannot start is not an output, but has always exited 3.
             RunError::Output(_) | RunError::Threads { .. } => Self::Output(e.into()),
         }

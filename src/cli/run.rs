@@ -1,7 +1,7 @@
 //! `talus run`: a scenario run from start to end into a run directory, with a start-up
 //! report, a progress bar and a closing summary on stderr. SIGINT and SIGTERM stop the run
-//! after the step in progress, with every result written (exit 130); a second one exits at
-//! once.
+//! after the step in progress, with every result and a checkpoint written (exit 130); a second
+//! one exits at once. `talus resume`: a stopped run continued from its checkpoint.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -12,7 +12,7 @@ use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
 use talus::measure::cut::CutInfluence;
 use talus::output::summary::{Status, Summary};
-use talus::run::{RunError, RunOptions, prepare, run_scene};
+use talus::run::{RunError, RunOptions, checkpoint_of, prepare, run_scene};
 use talus::scenario::scene::DerivedNumerics;
 
 use super::exit::{CliError, INTERRUPTED};
@@ -41,91 +41,179 @@ pub struct RunArgs {
     /// later).
     #[arg(long)]
     pub no_report: bool,
+    /// Simulated time between checkpoints (s): `checkpoint.bin` is written at the first output
+    /// time at or after each multiple, so that `talus resume` continues a run killed after it.
+    /// Without it a checkpoint is written only when the run is stopped by Ctrl-C or SIGTERM.
+    #[arg(long, value_parser = super::positive)]
+    pub checkpoint_every: Option<f64>,
 }
 
 /// Runs the scenario, writes its run directory and (unless `--no-report`) its report; a run
 /// that the solver stopped is [`CliError::Stopped`], after its files are written.
 pub fn run(args: RunArgs) -> Result<(), CliError> {
-    let RunArgs {
-        scenario,
-        out,
-        force,
-        threads,
-        quiet,
-        no_report,
-    } = args;
-    let scene = prepare(&scenario)?;
-    let out_dir = out.unwrap_or_else(|| super::default_run_dir(&scenario, ""));
-    if !quiet {
-        say_start(&scenario, &scene.derived, &out_dir);
+    let scene = prepare(&args.scenario)?;
+    let out_dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| super::default_run_dir(&args.scenario, ""));
+    if !args.quiet {
+        say_start(&args.scenario, &scene.derived, &out_dir);
     }
-    let bar = progress_bar(quiet);
-    let bar_ref = bar.clone();
-    let interrupt = interrupt_on_signals();
-    let heard = Arc::clone(&interrupt);
-    let mut told = false;
-    let mut progress = move |t: f64, t_end: f64| {
-        if let Some(b) = &bar_ref {
-            b.set_position((1000.0 * t / t_end) as u64);
-            b.set_message(format!("t = {t:.3} / {t_end} s"));
+    let part = Part {
+        what: format!("running {}", args.scenario.display()),
+        out_dir,
+        threads: args.threads,
+        force: args.force,
+        checkpoint_every: args.checkpoint_every,
+        quiet: args.quiet,
+        no_report: args.no_report,
+    };
+    part.carry_out(|options, progress| run_scene(scene, options, progress))
+}
+
+/// Arguments of `talus resume`.
+#[derive(clap::Args)]
+pub struct ResumeArgs {
+    /// The run directory of a run that was stopped (Ctrl-C, SIGTERM, or killed after a
+    /// checkpoint): it goes on from its `checkpoint.bin` to its end, with the scenario file it
+    /// started from.
+    pub run_dir: PathBuf,
+    /// Worker threads; 0 uses all cores. The results do not depend on it.
+    #[arg(long, default_value_t = 0, value_parser = super::threads)]
+    pub threads: usize,
+    /// Simulated time between checkpoints (s); default: the run's own.
+    #[arg(long, value_parser = super::positive)]
+    pub checkpoint_every: Option<f64>,
+    /// No start-up line, progress bar or closing summary; errors are still printed.
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// Do not draw the plots and the HTML report at the end.
+    #[arg(long)]
+    pub no_report: bool,
+}
+
+/// Continues a stopped run from its checkpoint to its end, as `talus run` would have run it.
+pub fn resume(args: ResumeArgs) -> Result<(), CliError> {
+    let (time, source) = checkpoint_of(&args.run_dir).map_err(|e| CliError::Input(e.into()))?;
+    if !args.quiet {
+        eprintln!(
+            "talus: resuming {} ({}) from its checkpoint at t = {time:.4} s",
+            args.run_dir.display(),
+            source.display()
+        );
+    }
+    let part = Part {
+        what: format!("resuming {}", args.run_dir.display()),
+        out_dir: args.run_dir.clone(),
+        threads: args.threads,
+        force: false,
+        checkpoint_every: args.checkpoint_every,
+        quiet: args.quiet,
+        no_report: args.no_report,
+    };
+    part.carry_out(talus::run::resume)
+}
+
+/// What `talus run` and `talus resume` share: a part of a run, from a start or a checkpoint
+/// to the end, with the progress bar, the signals, the closing summary and the report.
+struct Part {
+    /// What is done, for the error's context.
+    what: String,
+    out_dir: PathBuf,
+    threads: usize,
+    force: bool,
+    checkpoint_every: Option<f64>,
+    quiet: bool,
+    no_report: bool,
+}
+
+impl Part {
+    fn carry_out(
+        self,
+        body: impl FnOnce(
+            &RunOptions,
+            &mut (dyn FnMut(f64, f64) + Send),
+        ) -> Result<talus::run::RunOutcome, RunError>,
+    ) -> Result<(), CliError> {
+        let Self {
+            what,
+            out_dir,
+            threads,
+            force,
+            checkpoint_every,
+            quiet,
+            no_report,
+        } = self;
+        let bar = progress_bar(quiet);
+        let bar_ref = bar.clone();
+        let interrupt = interrupt_on_signals();
+        let heard = Arc::clone(&interrupt);
+        let mut told = false;
+        let mut progress = move |t: f64, t_end: f64| {
+            if let Some(b) = &bar_ref {
+                b.set_position((1000.0 * t / t_end) as u64);
+                b.set_message(format!("t = {t:.3} / {t_end} s"));
+            }
+            if !told && heard.load(Ordering::Relaxed) {
+                told = true;
+                let note = format!(
+                    "  interrupted at t = {t:.4} s: writing the results (a second Ctrl-C quits at once)"
+                );
+                match &bar_ref {
+                    Some(b) => b.println(note),
+                    None if !quiet => eprintln!("{note}"),
+                    None => {}
+                }
+            }
+        };
+        let options = RunOptions {
+            out_dir: out_dir.clone(),
+            threads,
+            force,
+            interrupt: Some(interrupt),
+            checkpoint_every,
+        };
+        let outcome = body(&options, &mut progress).map_err(|e| {
+            match e {
+                RunError::NotEmpty { .. } => CliError::Input(anyhow!(
+                    "{e}; pass --force to remove what a run wrote there (other files are kept), or choose another -o"
+                )),
+                e => CliError::from(e),
+            }
+            .context(what)
+        })?;
+        if let Some(b) = bar {
+            b.finish_and_clear();
         }
-        if !told && heard.load(Ordering::Relaxed) {
-            told = true;
-            let note = format!(
-                "  interrupted at t = {t:.4} s: writing the results (a second Ctrl-C quits at once)"
-            );
-            match &bar_ref {
-                Some(b) => b.println(note),
-                None if !quiet => eprintln!("{note}"),
-                None => {}
+        if !quiet {
+            say_end(&outcome.summary, &out_dir);
+        }
+        if !no_report {
+            // Also after a failed run: the report says why it stopped. Whatever goes wrong
+            // here, it is with the files the run has just written, so it is an output failure.
+            let files = talus::output::report::write(&out_dir).map_err(|e| {
+                CliError::Output(
+                    anyhow::Error::new(e)
+                        .context(format!("drawing the report of {}", out_dir.display())),
+                )
+            })?;
+            if !quiet {
+                eprintln!("  report: {}", files.html.display());
             }
         }
-    };
-    let options = RunOptions {
-        out_dir: out_dir.clone(),
-        threads,
-        force,
-        interrupt: Some(interrupt),
-    };
-    let outcome = run_scene(scene, &options, &mut progress).map_err(|e| {
-        match e {
-            RunError::NotEmpty { .. } => CliError::Input(anyhow!(
-                "{e}; pass --force to remove what a run wrote there (other files are kept), or choose another -o"
-            )),
-            e => CliError::from(e),
+        match (&outcome.failure, outcome.summary.status) {
+            (Some(e), _) => Err(CliError::Stopped(anyhow!(
+                "the run stopped: {e}\n  everything written until then is kept in {}",
+                out_dir.display()
+            ))),
+            (None, Status::Interrupted) => Err(CliError::Interrupted(anyhow!(
+                "the run was interrupted at t = {:.4} s, before its end\n  everything until then is written in {} (summary.json: \"status\": \"interrupted\"); `talus resume {}` continues it",
+                outcome.summary.end_time_s,
+                out_dir.display(),
+                out_dir.display()
+            ))),
+            (None, _) => Ok(()),
         }
-        .context(format!("running {}", scenario.display()))
-    })?;
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
-    if !quiet {
-        say_end(&outcome.summary, &out_dir);
-    }
-    if !no_report {
-        // Also after a failed run: the report says why it stopped. Whatever goes wrong here,
-        // it is with the files the run has just written, so it is an output failure.
-        let files = talus::output::report::write(&out_dir).map_err(|e| {
-            CliError::Output(
-                anyhow::Error::new(e)
-                    .context(format!("drawing the report of {}", out_dir.display())),
-            )
-        })?;
-        if !quiet {
-            eprintln!("  report: {}", files.html.display());
-        }
-    }
-    match (&outcome.failure, outcome.summary.status) {
-        (Some(e), _) => Err(CliError::Stopped(anyhow!(
-            "the run stopped: {e}\n  everything written until then is kept in {}",
-            out_dir.display()
-        ))),
-        (None, Status::Interrupted) => Err(CliError::Interrupted(anyhow!(
-            "the run was interrupted at t = {:.4} s, before its end\n  everything until then is written in {} (summary.json: \"status\": \"interrupted\")",
-            outcome.summary.end_time_s,
-            out_dir.display()
-        ))),
-        (None, _) => Ok(()),
     }
 }
 

@@ -79,7 +79,7 @@ pub fn column_at(solver: &Solver, s: Real, half_width: Real, held: Held) -> Vec<
 }
 
 /// The approaching flow at a probe: depth, density, depth-averaged velocity, Froude number.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ApproachFlow {
     /// Flow depth normal to the bed (m): the highest particle centre plus half a spacing; 0
     /// without material.

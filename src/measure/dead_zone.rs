@@ -21,7 +21,7 @@ use crate::math::Real;
 use crate::sph::Solver;
 
 /// The dead zone at one instant.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DeadZone {
     /// Length along the bed from the face upstream (m); 0 without a dead zone.
     pub length: Real,

@@ -1,12 +1,14 @@
 //! Envelopes along the path: the largest speed and the largest flow depth seen at each
 //! chainage over the run.
 
+use serde::{Deserialize, Serialize};
+
 use super::flow::MATERIAL_NEIGHBOURS;
 use crate::math::Real;
 use crate::sph::Solver;
 
 /// Largest speed and flow depth per chainage bin, over every observed instant.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Envelopes {
     /// Chainage of the first bin's start (m).
     pub s0: Real,

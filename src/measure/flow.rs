@@ -1,6 +1,6 @@
 //! Whole-flow quantities at one instant.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::math::Real;
 use crate::sph::Solver;
@@ -10,7 +10,7 @@ use crate::sph::Solver;
 pub const MATERIAL_NEIGHBOURS: u32 = 3;
 
 /// One instant of a run. Energies and masses are per metre of width.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct FlowRecord {
     /// Simulated time (s).
     pub time: Real,

@@ -1,10 +1,12 @@
 //! The load of the flow on each structure (and end wall).
 
+use serde::{Deserialize, Serialize};
+
 use crate::math::{Real, Vec2};
 use crate::sph::Solver;
 
 /// The load on one wall owner at one instant, per metre of width.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StructureLoad {
     /// Owner index (1, 2, … in the order of the scenario's structures, then the end walls).
     pub owner: u16,

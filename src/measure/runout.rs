@@ -7,7 +7,7 @@ use crate::math::Real;
 use crate::terrain::profile::Profile;
 
 /// The farthest front over the run, and the speeds seen.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RunoutTracker {
     /// Largest front chainage reached (m).
     pub runout: Real,

@@ -32,7 +32,7 @@ pub struct Layer {
 }
 
 /// Sums of a profile: per layer, Σm, Σm u_along, Σm u_normal, samples.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ProfileSums {
     sums: Vec<[Real; 3]>,
     samples: Vec<u64>,

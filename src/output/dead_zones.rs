@@ -1,11 +1,12 @@
 //! `dead_zones.csv`: the dead zone upstream of each structure, one row per output time.
 
-use std::path::Path;
-
-use super::OutputError;
 use super::table::{TableWriter, per_structure_columns, per_structure_row};
+use super::{OutputError, Tables};
 use crate::math::Real;
 use crate::measure::dead_zone::DeadZone;
+
+/// The file's name in the run directory.
+pub const FILE: &str = "dead_zones.csv";
 
 /// Each structure's columns, as `w{k}_{suffix}`: suffix and definition.
 pub const COLUMNS: &[(&str, &str)] = &[
@@ -30,7 +31,7 @@ impl DeadZonesWriter {
     /// Creates the file: the definition at `rest_speed` (m/s), a note per structure (name,
     /// chainage of its face in m), then each structure's columns.
     pub fn create(
-        path: &Path,
+        tables: &Tables,
         rest_speed: Real,
         faces: &[(&str, Real)],
     ) -> Result<Self, OutputError> {
@@ -44,7 +45,8 @@ impl DeadZonesWriter {
                 .map(|(k, (name, s))| format!("w{} is `{name}`, face at s = {s} m", k + 1)),
         );
         let table = TableWriter::create(
-            path,
+            tables,
+            FILE,
             "talus dead zones upstream of each structure",
             &notes,
             &per_structure_columns(faces.len(), COLUMNS),

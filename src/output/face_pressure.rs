@@ -1,12 +1,13 @@
 //! `face_pressure.csv`: the pressure over the height of each structure's face, one row per band
 //! and output time.
 
-use std::path::Path;
-
-use super::OutputError;
 use super::table::{TableWriter, name_cell, owned};
+use super::{OutputError, Tables};
 use crate::math::Real;
 use crate::measure::impact::StructureLoad;
+
+/// The file's name in the run directory.
+pub const FILE: &str = "face_pressure.csv";
 
 /// Column names and definitions.
 pub const COLUMNS: &[(&str, &str)] = &[
@@ -26,9 +27,10 @@ pub struct FacePressureWriter {
 
 impl FacePressureWriter {
     /// Creates the file with its definitions.
-    pub fn create(path: &Path) -> Result<Self, OutputError> {
+    pub fn create(tables: &Tables) -> Result<Self, OutputError> {
         let table = TableWriter::create(
-            path,
+            tables,
+            FILE,
             "talus pressure distribution over the height of each structure's face, per output time",
             &["the face is the structure's most loaded segment; it is cut into bands one particle spacing long from its lower end; a band's pressure is the normal force of the particles nearest to it over the band's length".to_string()],
             &owned(COLUMNS),

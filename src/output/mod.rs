@@ -48,6 +48,41 @@ pub struct OutputError {
     pub cause: std::io::Error,
 }
 
+/// The tables a run grows row by row, by file name in the run directory; a checkpoint holds
+/// the length of each that the run writes.
+pub const TABLES: &[&str] = &[
+    timeseries::FILE,
+    structures::FILE,
+    face_pressure::FILE,
+    probes::FILE,
+    dead_zones::FILE,
+    velocity_profiles::FILE,
+];
+
+/// The length in bytes of each growing table of a run at some instant, by file name.
+pub type TableLengths = std::collections::BTreeMap<String, u64>;
+
+/// Where the growing tables of a run go: its directory and, for a run continued from a
+/// checkpoint, the length each table had then (rows written after it are cut off and written
+/// again).
+#[derive(Clone, Copy, Debug)]
+pub struct Tables<'a> {
+    /// The run directory.
+    pub dir: &'a std::path::Path,
+    /// The tables' lengths at the checkpoint; `None` for a new run.
+    pub continued: Option<&'a TableLengths>,
+}
+
+impl<'a> Tables<'a> {
+    /// New tables in `dir`.
+    pub fn new(dir: &'a std::path::Path) -> Self {
+        Self {
+            dir,
+            continued: None,
+        }
+    }
+}
+
 /// A file written line by line and flushed after each write, so that a run that stops keeps
 /// every row it wrote. It grows under its own name, as the run goes, and is not written
 /// through [`atomic`]: a run killed outright keeps the rows written until then, at most the
@@ -58,10 +93,57 @@ pub(crate) struct FlushedFile {
 }
 
 impl FlushedFile {
-    pub(crate) fn create(path: &std::path::Path) -> Result<Self, OutputError> {
-        let file = std::fs::File::create(path).map_err(OutputError::at(path))?;
+    /// The table `name` in `tables.dir`, starting with `head`: a new file holding `head`, or
+    /// for a continued run the file as long as it was at the checkpoint, after checking that it
+    /// starts with `head` (a table of another scenario or another build is refused).
+    pub(crate) fn open(tables: &Tables, name: &str, head: &str) -> Result<Self, OutputError> {
+        let path = tables.dir.join(name);
+        let Some(lengths) = tables.continued else {
+            let file = std::fs::File::create(&path).map_err(OutputError::at(&path))?;
+            let mut out = Self {
+                path,
+                out: std::io::BufWriter::new(file),
+            };
+            out.write(head)?;
+            return Ok(out);
+        };
+        let refuse = |what: String| OutputError {
+            path: path.clone(),
+            cause: std::io::Error::new(std::io::ErrorKind::InvalidData, what),
+        };
+        let Some(&length) = lengths.get(name) else {
+            return Err(refuse(
+                "the checkpoint holds no length for this table".into(),
+            ));
+        };
+        let file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(&path)
+            .map_err(OutputError::at(&path))?;
+        let held = file.metadata().map_err(OutputError::at(&path))?.len();
+        if held < length {
+            return Err(refuse(format!(
+                "it holds {held} bytes and held {length} at the checkpoint: it was cut short"
+            )));
+        }
+        let mut start = vec![0u8; head.len()];
+        use std::io::{Read, Seek};
+        let mut reader = &file;
+        if length < head.len() as u64
+            || reader.read_exact(&mut start).is_err()
+            || start != head.as_bytes()
+        {
+            return Err(refuse(
+                "its header is not the one this scenario and this build write".into(),
+            ));
+        }
+        file.set_len(length).map_err(OutputError::at(&path))?;
+        (&file)
+            .seek(std::io::SeekFrom::End(0))
+            .map_err(OutputError::at(&path))?;
         Ok(Self {
-            path: path.to_path_buf(),
+            path,
             out: std::io::BufWriter::new(file),
         })
     }

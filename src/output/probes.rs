@@ -1,11 +1,12 @@
 //! `probes.csv`: the approaching flow at each structure's probe, one row per output time.
 
-use std::path::Path;
-
-use super::OutputError;
 use super::table::{TableWriter, per_structure_columns, per_structure_row};
+use super::{OutputError, Tables};
 use crate::math::Real;
 use crate::measure::column::ApproachFlow;
+
+/// The file's name in the run directory.
+pub const FILE: &str = "probes.csv";
 
 /// Each structure's columns, as `w{k}_{suffix}`: suffix and definition.
 pub const COLUMNS: &[(&str, &str)] = &[
@@ -41,7 +42,7 @@ pub struct ProbesWriter {
 
 impl ProbesWriter {
     /// Creates the file: a note per probe, then each structure's columns.
-    pub fn create(path: &Path, sites: &[ProbeSite]) -> Result<Self, OutputError> {
+    pub fn create(tables: &Tables, sites: &[ProbeSite]) -> Result<Self, OutputError> {
         let notes: Vec<String> = sites
             .iter()
             .enumerate()
@@ -56,7 +57,8 @@ impl ProbesWriter {
             })
             .collect();
         let table = TableWriter::create(
-            path,
+            tables,
+            FILE,
             "talus approaching flow at each structure's probe",
             &notes,
             &per_structure_columns(sites.len(), COLUMNS),

@@ -9,15 +9,19 @@ use crate::scenario::Scenario;
 /// returns the SHA-256 of the file's bytes as lowercase hex, so that `sha256sum
 /// scenario.resolved.toml` checks which scenario made a result.
 pub fn write(path: &Path, scenario: &Scenario, source: &Path) -> Result<String, OutputError> {
-    let body = toml::to_string_pretty(scenario)
-        .map_err(|e| std::io::Error::other(e.to_string()))
-        .map_err(OutputError::at(path))?;
-    let text = format!(
-        "# The scenario as run: {}, with every default filled in.\n# Units: SI (m, s, kg, Pa); angles in degrees. See docs/scenario.md.\n{body}",
-        source.display()
-    );
+    let text = text(scenario, source).map_err(OutputError::at(path))?;
     super::atomic::write(path, &text)?;
     Ok(sha256_hex(text.as_bytes()))
+}
+
+/// The text [`write`] writes.
+pub fn text(scenario: &Scenario, source: &Path) -> Result<String, std::io::Error> {
+    let body =
+        toml::to_string_pretty(scenario).map_err(|e| std::io::Error::other(e.to_string()))?;
+    Ok(format!(
+        "# The scenario as run: {}, with every default filled in.\n# Units: SI (m, s, kg, Pa); angles in degrees. See docs/scenario.md.\n{body}",
+        source.display()
+    ))
 }
 
 /// SHA-256 of `bytes` as 64 lowercase hex digits.

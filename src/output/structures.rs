@@ -1,10 +1,11 @@
 //! `structures.csv`: the load on each structure and end wall over time.
 
-use std::path::Path;
-
-use super::{FlushedFile, OutputError};
+use super::{FlushedFile, OutputError, Tables};
 use crate::math::Real;
 use crate::measure::impact::StructureLoad;
+
+/// The file's name in the run directory.
+pub const FILE: &str = "structures.csv";
 
 /// Appends one row per output time, flushed at once.
 pub struct StructuresWriter {
@@ -13,10 +14,7 @@ pub struct StructuresWriter {
 
 impl StructuresWriter {
     /// Creates the file; `names` are the walls in owner order (owner 1 first).
-    pub fn create(path: &Path, names: &[String]) -> Result<Self, OutputError> {
-        let mut w = Self {
-            out: FlushedFile::create(path)?,
-        };
+    pub fn create(tables: &Tables, names: &[String]) -> Result<Self, OutputError> {
         let mut head = String::from(
             "# talus loads on structures and end walls, per metre of width\n# force of the flow on the wall = minus the sum over particles of m × the acceleration the wall's segments give them (the wall force of the solver)\n# t_s: simulated time (s)\n",
         );
@@ -33,8 +31,9 @@ impl StructuresWriter {
             ));
         }
         head.push('\n');
-        w.write(&head)?;
-        Ok(w)
+        Ok(Self {
+            out: FlushedFile::open(tables, FILE, &head)?,
+        })
     }
 
     /// Appends the loads at time `t` (s).

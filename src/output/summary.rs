@@ -267,9 +267,13 @@ pub struct Guards {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunInfo {
-    /// Wall-clock time of the step loop (s).
+    /// Wall-clock time of the step loop (s), over every part of a resumed run.
     #[serde(deserialize_with = "real")]
     pub wall_time_s: Real,
+    /// Times the run was continued from a checkpoint (`talus resume`); 0 for a run made in
+    /// one go.
+    #[serde(default)]
+    pub resumes: u32,
     /// Worker threads.
     pub threads: usize,
     /// Σ particles × steps.
@@ -445,6 +449,7 @@ pub(crate) mod tests {
             },
             run: RunInfo {
                 wall_time_s: 61.5,
+                resumes: 1,
                 threads: 1,
                 particle_steps: 1_234_500,
                 particle_steps_per_s: 20_073.17,

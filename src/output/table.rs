@@ -2,9 +2,7 @@
 //! rows flushed as they come, so that a run that stops keeps them. `probes.csv`,
 //! `dead_zones.csv` and `velocity_profiles.csv` are tables.
 
-use std::path::Path;
-
-use super::{FlushedFile, OutputError};
+use super::{FlushedFile, OutputError, Tables};
 
 /// A table being written.
 pub struct TableWriter {
@@ -13,15 +11,16 @@ pub struct TableWriter {
 }
 
 impl TableWriter {
-    /// Creates the file with a title line, free notes, then one `# name: definition` line per
-    /// column and the column names.
+    /// Creates the file `name` of `tables` with a title line, free notes, then one `# name:
+    /// definition` line per column and the column names (or continues it, see
+    /// [`Tables::continued`]).
     pub fn create(
-        path: &Path,
+        tables: &Tables,
+        name: &str,
         title: &str,
         notes: &[String],
         columns: &[(String, String)],
     ) -> Result<Self, OutputError> {
-        let mut out = FlushedFile::create(path)?;
         let mut head = format!("# {title}\n");
         for n in notes {
             head.push_str(&format!("# {n}\n"));
@@ -37,9 +36,8 @@ impl TableWriter {
                 .join(","),
         );
         head.push('\n');
-        out.write(&head)?;
         Ok(Self {
-            out,
+            out: FlushedFile::open(tables, name, &head)?,
             columns: columns.len(),
         })
     }

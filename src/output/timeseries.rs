@@ -1,10 +1,11 @@
 //! `timeseries.csv`: one row per output time.
 
-use std::path::Path;
-
-use super::{FlushedFile, OutputError};
+use super::{FlushedFile, OutputError, Tables};
 use crate::measure::FlowRecord;
 use crate::measure::flow::MATERIAL_NEIGHBOURS;
+
+/// The file's name in the run directory.
+pub const FILE: &str = "timeseries.csv";
 
 /// Column names, units and definitions.
 pub const COLUMNS: &[(&str, &str)] = &[
@@ -60,10 +61,7 @@ pub struct TimeseriesWriter {
 impl TimeseriesWriter {
     /// Creates the file and writes its header: `#` lines defining each column, then the
     /// column names.
-    pub fn create(path: &Path) -> Result<Self, OutputError> {
-        let mut w = Self {
-            out: FlushedFile::create(path)?,
-        };
+    pub fn create(tables: &Tables) -> Result<Self, OutputError> {
         let mut head = String::from(
             "# talus time series; chainage s is the horizontal distance along the path from its first vertex\n",
         );
@@ -73,8 +71,9 @@ impl TimeseriesWriter {
         }
         head.push_str(&COLUMNS.iter().map(|c| c.0).collect::<Vec<_>>().join(","));
         head.push('\n');
-        w.write(&head)?;
-        Ok(w)
+        Ok(Self {
+            out: FlushedFile::open(tables, FILE, &head)?,
+        })
     }
 
     /// Appends one row.

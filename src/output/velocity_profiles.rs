@@ -1,12 +1,13 @@
 //! `velocity_profiles.csv`: velocity profiles normal to the bed at the stations, one row per
 //! layer: at each of a station's times, and over its window at the end of the run.
 
-use std::path::Path;
-
-use super::OutputError;
 use super::table::{TableWriter, name_cell, owned};
+use super::{OutputError, Tables};
 use crate::math::Real;
 use crate::measure::velocity_profile::Layer;
+
+/// The file's name in the run directory.
+pub const FILE: &str = "velocity_profiles.csv";
 
 /// Column names and definitions.
 pub const COLUMNS: &[(&str, &str)] = &[
@@ -43,9 +44,10 @@ pub struct VelocityProfilesWriter {
 
 impl VelocityProfilesWriter {
     /// Creates the file with its definitions.
-    pub fn create(path: &Path) -> Result<Self, OutputError> {
+    pub fn create(tables: &Tables) -> Result<Self, OutputError> {
         let table = TableWriter::create(
-            path,
+            tables,
+            FILE,
             "talus velocity profiles normal to the bed at stations",
             &["each profile: every particle within the station's half width (default one spacing) of its chainage along x (splashes too: `fill` says how dense a layer is), in layers one spacing thick from the bed up; a layer's velocity is the mass-weighted mean of its particles' (over every output time of a window, for a window profile)".to_string()],
             &owned(COLUMNS),

@@ -31,12 +31,48 @@ impl SnapshotWriter {
         })
     }
 
+    /// Continues the snapshots of a run from a checkpoint: `entries` are the snapshots written
+    /// until then, (time (s), file relative to `dir`). Later snapshots of the stopped run are
+    /// removed (the continued run writes them again) and the collection is written anew.
+    pub fn continued(dir: &Path, entries: Vec<(Real, String)>) -> Result<Self, OutputError> {
+        let mut w = Self::new(dir)?;
+        let snaps = dir.join("snapshots");
+        let listing = std::fs::read_dir(&snaps).map_err(OutputError::at(&snaps))?;
+        for entry in listing {
+            let entry = entry.map_err(OutputError::at(&snaps))?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let later = name
+                .strip_prefix("particles_")
+                .and_then(|n| n.strip_suffix(".vtp"))
+                .and_then(|n| n.parse::<usize>().ok())
+                .is_some_and(|k| k >= entries.len());
+            if later {
+                let path = entry.path();
+                std::fs::remove_file(&path).map_err(OutputError::at(&path))?;
+            }
+        }
+        w.entries = entries;
+        w.write_collection()?;
+        Ok(w)
+    }
+
+    /// The snapshots written so far: (time (s), file relative to the run directory).
+    pub fn entries(&self) -> &[(Real, String)] {
+        &self.entries
+    }
+
     /// Writes the solver's particles as the next snapshot.
     pub fn write(&mut self, solver: &Solver) -> Result<PathBuf, OutputError> {
         let name = format!("snapshots/particles_{:05}.vtp", self.entries.len());
         let path = self.dir.join(&name);
         super::atomic::write(&path, vtp(solver))?;
         self.entries.push((solver.time(), name));
+        self.write_collection()?;
+        Ok(path)
+    }
+
+    /// `particles.pvd`: every snapshot so far.
+    fn write_collection(&self) -> Result<(), OutputError> {
         let mut pvd = String::from(
             "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",
         );
@@ -47,8 +83,7 @@ impl SnapshotWriter {
             );
         }
         pvd.push_str("  </Collection>\n</VTKFile>\n");
-        super::atomic::write(&self.pvd, pvd)?;
-        Ok(path)
+        super::atomic::write(&self.pvd, pvd)
     }
 }
 

@@ -32,6 +32,7 @@ const WRITTEN: &[&str] = &[
     "envelopes.csv",
     "summary.json",
     "particles.pvd",
+    "checkpoint.bin",
     "snapshots/particles_*.vtp",
     "report.html",
     "plots/*.png",
@@ -61,9 +62,24 @@ impl RunDirectory {
         claim(path, force)?;
         let scenario_sha256 =
             resolved::write(&path.join("scenario.resolved.toml"), scenario, source)?;
+        Self::with_snapshots(path, scenario, scenario_sha256, false, || {
+            SnapshotWriter::new(path)
+        })
+        .map_err(RunError::from)
+    }
+
+    /// The directory at `path`, its snapshot writer made by `writer` when the scenario asks for
+    /// snapshots.
+    fn with_snapshots(
+        path: &Path,
+        scenario: &Scenario,
+        scenario_sha256: String,
+        snapshot_pending: bool,
+        writer: impl FnOnce() -> Result<SnapshotWriter, OutputError>,
+    ) -> Result<Self, OutputError> {
         let snapshot_every = scenario.output.snapshot_every;
         let snapshots = if snapshot_every > 0 {
-            Some(SnapshotWriter::new(path)?)
+            Some(writer()?)
         } else {
             None
         };
@@ -71,9 +87,65 @@ impl RunDirectory {
             path: path.to_path_buf(),
             snapshots,
             snapshot_every,
-            snapshot_pending: false,
+            snapshot_pending,
             scenario_sha256,
         })
+    }
+
+    /// The directory of a run continued from a checkpoint: taken as it is, with the
+    /// snapshots the checkpoint lists (`snapshots`: time (s) and file of each; `pending`: the
+    /// state at the last output time has none) and the files a run writes only at its end
+    /// removed, since they describe the stopped run.
+    pub fn continued(
+        path: &Path,
+        scenario: &Scenario,
+        scenario_sha256: String,
+        snapshots: Vec<(crate::math::Real, String)>,
+        pending: bool,
+    ) -> Result<Self, OutputError> {
+        let dir = Self::with_snapshots(path, scenario, scenario_sha256, pending, || {
+            SnapshotWriter::continued(path, snapshots)
+        })?;
+        for end in ["envelopes.csv", "summary.json", "report.html"] {
+            dir.remove(end)?;
+        }
+        Ok(dir)
+    }
+
+    /// The snapshots written so far (time (s), file), and whether the state at the last output
+    /// time has none yet: what a checkpoint holds of the directory.
+    pub fn snapshot_state(&self) -> (Vec<(crate::math::Real, String)>, bool) {
+        let entries = self
+            .snapshots
+            .as_ref()
+            .map_or_else(Vec::new, |s| s.entries().to_vec());
+        (entries, self.snapshot_pending)
+    }
+
+    /// The length of each growing table it holds now (every write to them is flushed).
+    pub fn table_lengths(&self) -> Result<crate::output::TableLengths, OutputError> {
+        let mut lengths = crate::output::TableLengths::new();
+        for name in crate::output::TABLES {
+            let path = self.path.join(name);
+            match std::fs::metadata(&path) {
+                Ok(m) => {
+                    lengths.insert(name.to_string(), m.len());
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(e) => return Err(OutputError::at(&path)(e)),
+            }
+        }
+        Ok(lengths)
+    }
+
+    /// Removes its file `name` if it is there.
+    pub fn remove(&self, name: &str) -> Result<(), OutputError> {
+        let path = self.path.join(name);
+        match std::fs::remove_file(&path) {
+            Ok(()) => Ok(()),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+            Err(e) => Err(OutputError::at(&path)(e)),
+        }
     }
 
     /// SHA-256 of the resolved scenario it holds (hex).
@@ -255,14 +327,28 @@ mod tests {
         let source = Path::new("every_output.toml");
         let scenario = Scenario::parse(EVERY_OUTPUT, source).unwrap();
         let scene = Scene::build(scenario, source).unwrap();
+        // Stopped halfway, as by Ctrl-C, so that it leaves its checkpoint too (a run that
+        // completes removes it); every other file is written at any stop.
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
         let options = RunOptions {
             out_dir: dir.path().to_path_buf(),
             threads: 1,
             force: false,
-            interrupt: None,
+            interrupt: Some(stop.clone()),
+            checkpoint_every: None,
         };
-        let outcome = run_scene(scene, &options, &mut |_, _| {}).unwrap();
+        let half = 0.5 * scene.scenario.end.time;
+        let mut progress = |t: f64, _: f64| {
+            if t >= half {
+                stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
+        };
+        let outcome = run_scene(scene, &options, &mut progress).unwrap();
         assert!(outcome.failure.is_none());
+        assert_eq!(
+            outcome.summary.status,
+            crate::output::summary::Status::Interrupted
+        );
         crate::output::report::write(dir.path()).unwrap();
         let written = files(dir.path());
         for file in &written {

@@ -20,6 +20,7 @@
 //! each output time (reading the solver only) and write the rows; `stop` says when the run
 //! ends; `summarise` makes the summary. The solver knows nothing of files.
 
+mod checkpoint;
 mod directory;
 mod observers;
 mod stop;
@@ -31,14 +32,16 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
+pub use self::checkpoint::CheckpointError;
+use self::checkpoint::{Checkpoint, Place, Schedule};
 use self::directory::RunDirectory;
 use self::observers::Observers;
-use self::stop::{Output, Stop};
+use self::stop::{Output, Stop, StopReason};
 use self::summarise::{Ending, run_info, summary};
 use crate::math::Real;
 use crate::measure::FlowRecord;
-use crate::output::OutputError;
-use crate::output::summary::Summary;
+use crate::output::summary::{Status, Summary};
+use crate::output::{OutputError, Tables};
 use crate::scenario::{Scenario, ScenarioError, Scene};
 use crate::sph::{Solver, SolverError};
 
@@ -57,6 +60,11 @@ pub struct RunOptions {
     /// in progress and ends with the status `interrupted`, everything written. `None`: it runs
     /// to its end.
     pub interrupt: Option<Arc<AtomicBool>>,
+    /// Simulated time between checkpoints (s): the run writes `checkpoint.bin` at the first
+    /// output time at or after each multiple, from which [`resume`] continues it. `None`: a
+    /// checkpoint only when the run is asked to stop. A run that completes removes its
+    /// checkpoint.
+    pub checkpoint_every: Option<Real>,
 }
 
 /// Why a run could not be made.
@@ -80,6 +88,9 @@ pub enum RunError {
         /// The first of them by name.
         first: String,
     },
+    /// The checkpoint of a run to resume is missing, damaged or does not fit.
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
     /// The thread pool could not start.
     #[error("cannot start {threads} worker threads: {message}")]
     Threads {
@@ -121,6 +132,7 @@ pub fn run_into_own_folder(
         threads,
         force: true,
         interrupt: None,
+        checkpoint_every: None,
     };
     run_scene(scene, &options, &mut |_, _| {})
 }
@@ -131,15 +143,89 @@ pub fn run_scene(
     options: &RunOptions,
     progress: &mut (dyn FnMut(Real, Real) + Send),
 ) -> Result<RunOutcome, RunError> {
+    in_pool(options.threads, |threads| {
+        run_in_pool(scene, options, threads, progress, Start::New)
+    })
+}
+
+/// Runs `work` in a pool of `threads` worker threads (0: rayon's choice), telling it how many
+/// it got.
+fn in_pool<T: Send>(
+    threads: usize,
+    work: impl FnOnce(usize) -> Result<T, RunError> + Send,
+) -> Result<T, RunError> {
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
+        .num_threads(threads)
         .build()
         .map_err(|e| RunError::Threads {
-            threads: options.threads,
+            threads,
             message: e.to_string(),
         })?;
-    let threads = pool.current_num_threads();
-    pool.install(|| run_in_pool(scene, options, threads, progress))
+    let got = pool.current_num_threads();
+    pool.install(|| work(got))
+}
+
+/// Continues the run in `options.out_dir` from its checkpoint (see [`RunOptions`]): the scene
+/// is built again from the scenario file the run started from, which must resolve to the
+/// same scenario; the run then goes on to its end as it would have without the stop, bitwise
+/// (the wall time and the figures made from it aside), at any number of threads.
+/// `options.force` is not read; `options.checkpoint_every` replaces the run's own when set.
+pub fn resume(
+    options: &RunOptions,
+    progress: &mut (dyn FnMut(Real, Real) + Send),
+) -> Result<RunOutcome, RunError> {
+    let dir = &options.out_dir;
+    let checkpoint = Checkpoint::read(dir)?;
+    let scene = prepare(&checkpoint.source_absolute)?;
+    let now = crate::output::resolved::text(&scene.scenario, &checkpoint.source)
+        .map(|t| crate::output::resolved::sha256_hex(t.as_bytes()))
+        .map_err(|cause| OutputError {
+            path: dir.join("scenario.resolved.toml"),
+            cause,
+        })?;
+    if now != checkpoint.scenario_sha256 {
+        return Err(CheckpointError::ScenarioChanged {
+            source_file: checkpoint.source.clone(),
+            dir: dir.clone(),
+            was: checkpoint.scenario_sha256.clone(),
+            now,
+        }
+        .into());
+    }
+    let start = Start::Resumed(Box::new(checkpoint));
+    in_pool(options.threads, |threads| {
+        run_in_pool(scene, options, threads, progress, start)
+    })
+}
+
+/// The simulated time of the checkpoint in the run directory `dir` (s), and the scenario
+/// file its run started from.
+pub fn checkpoint_of(dir: &Path) -> Result<(Real, PathBuf), CheckpointError> {
+    let c = Checkpoint::read(dir)?;
+    Ok((c.solver.time(), c.source))
+}
+
+/// The run loop's own counts: what a checkpoint holds besides the solver and the measurements.
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
+struct Tally {
+    /// Output times measured after the start.
+    rows: u64,
+    /// Particle-steps taken.
+    particle_steps: u64,
+    /// The largest heap the solver held.
+    peak: PeakMemory,
+    /// The released mass (kg/m).
+    initial_mass: Real,
+    /// Wall time of the parts of the run before the last resume (s).
+    wall_time_before: f64,
+    /// Times the run was continued from a checkpoint.
+    resumes: u32,
+}
+
+/// How a run starts: from the scene's initial state, or from a checkpoint of it.
+enum Start {
+    New,
+    Resumed(Box<Checkpoint>),
 }
 
 /// The run loop: from one output time to the next until a stop condition holds.
@@ -148,6 +234,7 @@ fn run_in_pool(
     options: &RunOptions,
     threads: usize,
     progress: &mut (dyn FnMut(Real, Real) + Send),
+    start: Start,
 ) -> Result<RunOutcome, RunError> {
     let Scene {
         scenario,
@@ -156,45 +243,113 @@ fn run_in_pool(
         derived,
         release_top,
     } = scene;
-    let mut dir = RunDirectory::create(&options.out_dir, &scenario, &source, options.force)?;
+    let began = Instant::now();
+    let (mut dir, mut observers, mut tally, within_interval, every) = match start {
+        Start::New => {
+            let mut dir =
+                RunDirectory::create(&options.out_dir, &scenario, &source, options.force)?;
+            let tally = Tally {
+                rows: 0,
+                particle_steps: 0,
+                peak: PeakMemory::of(&solver),
+                initial_mass: released_mass(&solver),
+                wall_time_before: 0.0,
+                resumes: 0,
+            };
+            let mut observers = Observers::new(&solver, &scenario, &Tables::new(dir.path()), None)?;
+            solver.evaluate();
+            observers.observe(&solver)?;
+            dir.snapshot_start(&solver)?;
+            (dir, observers, tally, false, options.checkpoint_every)
+        }
+        Start::Resumed(cp) => {
+            let cp = *cp;
+            let dir = RunDirectory::continued(
+                &options.out_dir,
+                &scenario,
+                cp.scenario_sha256,
+                cp.snapshots.0,
+                cp.snapshots.1,
+            )?;
+            let tables = Tables {
+                dir: dir.path(),
+                continued: Some(&cp.tables),
+            };
+            let observers = Observers::new(&solver, &scenario, &tables, Some(cp.observers))?;
+            solver
+                .restore(cp.solver)
+                .map_err(|e| CheckpointError::Misfit {
+                    dir: options.out_dir.clone(),
+                    why: e.to_string(),
+                })?;
+            let mut tally = cp.tally;
+            tally.resumes += 1;
+            let every = options.checkpoint_every.or(cp.every);
+            (
+                dir,
+                observers,
+                tally,
+                cp.place == Place::WithinInterval,
+                every,
+            )
+        }
+    };
+    let mut saver = Saver {
+        schedule: Schedule::new(every, solver.time()),
+        source: &source,
+        scenario_sha256: dir.scenario_sha256().to_string(),
+        began,
+        saved_rows: None,
+    };
     let interrupt = options.interrupt.as_deref();
     let (t_end, interval) = (scenario.end.time, scenario.output.interval);
     let stop = Stop::new(&scenario.end);
-    let initial_mass = released_mass(&solver);
-    let mut observers = Observers::new(&solver, &scenario, dir.path())?;
-    let start = Instant::now();
-    let mut particle_steps: u64 = 0;
-    solver.evaluate();
-    observers.observe(&solver)?;
-    dir.snapshot_start(&solver)?;
-    let mut rows: u64 = 0;
-    let mut peak = PeakMemory::of(&solver);
     let mut failure = None;
+    // A checkpoint within an interval goes on to the interval's end before anything is asked.
+    let mut go_on = within_interval;
     let stop_reason = loop {
-        let output = (rows > 0).then(|| Output {
-            records: &observers.records,
-            failure: failure.as_ref(),
-        });
-        if let Some(reason) = stop.check(&solver, output, asked_to_stop(interrupt)) {
-            break reason;
+        if !go_on {
+            let output = (tally.rows > 0).then(|| Output {
+                records: &observers.records,
+                failure: failure.as_ref(),
+            });
+            if let Some(reason) = stop.check(&solver, output, asked_to_stop(interrupt)) {
+                if matches!(reason, StopReason::Interrupted { .. }) {
+                    saver.at_output_time(&solver, &observers, &dir, &tally, true)?;
+                }
+                break reason;
+            }
         }
-        let target = ((rows + 1) as Real * interval).min(t_end);
+        go_on = false;
+        let target = ((tally.rows + 1) as Real * interval).min(t_end);
         failure = step_to(
             &mut solver,
             target,
             t_end,
             interrupt,
-            &mut particle_steps,
+            &mut tally.particle_steps,
             progress,
         );
-        rows += 1;
-        peak.sample(&solver);
+        // Stopped short of the output time: the checkpoint is of this state, before the rows
+        // of the stop. (At the output time itself it is written after its rows, below: the
+        // rows read the last step's rates, which a checkpoint does not hold, so it must be
+        // followed by a step.)
+        if failure.is_none() && asked_to_stop(interrupt) && !reached(solver.time(), target) {
+            saver.write(&solver, &observers, &dir, &tally, Place::WithinInterval)?;
+        }
+        tally.rows += 1;
+        tally.peak.sample(&solver);
         observers.observe(&solver)?;
-        dir.snapshot_output(&solver, rows, failure.is_some())?;
+        dir.snapshot_output(&solver, tally.rows, failure.is_some())?;
+        if failure.is_none() {
+            let stopping = asked_to_stop(interrupt);
+            saver.at_output_time(&solver, &observers, &dir, &tally, stopping)?;
+        }
     };
     dir.snapshot_last(&solver)?;
-    let wall_time = start.elapsed().as_secs_f64();
+    let wall_time = tally.wall_time_before + began.elapsed().as_secs_f64();
     observers.finish()?;
+    let status = stop_reason.status();
     let summary = summary(Ending {
         scenario: &scenario,
         source: &source,
@@ -204,11 +359,15 @@ fn run_in_pool(
         release_top,
         stop_reason,
         failure: failure.as_ref(),
-        initial_mass,
+        initial_mass: tally.initial_mass,
         observers: &observers,
-        run: run_info(wall_time, threads, particle_steps, peak),
+        run: run_info(wall_time, threads, &tally),
     });
     dir.write_end(&observers.envelopes, &summary)?;
+    if status == Status::Completed {
+        // The run is whole: a checkpoint of it would only run its end again.
+        dir.remove(checkpoint::FILE)?;
+    }
     let p = solver.particles();
     let final_particles = (0..p.len())
         .map(|i| (p.x[i].x, p.x[i].y, p.u[i].x))
@@ -219,6 +378,72 @@ fn run_in_pool(
         records: observers.records,
         final_particles,
     })
+}
+
+/// Writes the checkpoints of a run.
+struct Saver<'a> {
+    schedule: Schedule,
+    source: &'a Path,
+    scenario_sha256: String,
+    /// When this part of the run began.
+    began: Instant,
+    /// The rows measured when the last checkpoint was written, counting those of the interval
+    /// a checkpoint within an interval belongs to: no checkpoint at an output time follows
+    /// one within its interval, which would take the rows of a stop for an output time's.
+    saved_rows: Option<u64>,
+}
+
+impl Saver<'_> {
+    /// At an output time: a checkpoint when one is due, or when `stopping` (the run was asked
+    /// to stop) and this output time has none yet.
+    fn at_output_time(
+        &mut self,
+        solver: &Solver,
+        observers: &Observers,
+        dir: &RunDirectory,
+        tally: &Tally,
+        stopping: bool,
+    ) -> Result<(), OutputError> {
+        let due = self.schedule.due(solver.time());
+        if (due || stopping) && self.saved_rows != Some(tally.rows) {
+            self.write(solver, observers, dir, tally, Place::OutputTime)?;
+        }
+        Ok(())
+    }
+
+    /// Writes the checkpoint of the run as it is now.
+    fn write(
+        &mut self,
+        solver: &Solver,
+        observers: &Observers,
+        dir: &RunDirectory,
+        tally: &Tally,
+        place: Place,
+    ) -> Result<(), OutputError> {
+        let mut tally = *tally;
+        tally.wall_time_before += self.began.elapsed().as_secs_f64();
+        let source_absolute =
+            std::path::absolute(self.source).unwrap_or_else(|_| self.source.to_path_buf());
+        Checkpoint {
+            talus_version: env!("CARGO_PKG_VERSION").to_string(),
+            source: self.source.to_path_buf(),
+            source_absolute,
+            scenario_sha256: self.scenario_sha256.clone(),
+            every: self.schedule.every(),
+            place,
+            tally,
+            solver: solver.state(),
+            observers: observers.state(),
+            snapshots: dir.snapshot_state(),
+            tables: dir.table_lengths()?,
+        }
+        .write(dir.path())?;
+        self.saved_rows = Some(match place {
+            Place::OutputTime => tally.rows,
+            Place::WithinInterval => tally.rows + 1,
+        });
+        Ok(())
+    }
 }
 
 /// The released mass (kg/m): the particles that were there before the inflow filled its
@@ -252,7 +477,7 @@ fn step_to(
 ) -> Option<SolverError> {
     let mut failure = None;
     let mut since_progress = 0u32;
-    while solver.time() < target - 1e-12 * target.max(1.0) {
+    while !reached(solver.time(), target) {
         let n = solver.particles().len() as u64;
         match solver.step(target - solver.time()) {
             Ok(_) => *particle_steps += n,
@@ -274,8 +499,13 @@ fn step_to(
     failure
 }
 
+/// Whether the simulated `time` (s) is at the output time `target` (s), to round-off.
+fn reached(time: Real, target: Real) -> bool {
+    time >= target - 1e-12 * target.max(1.0)
+}
+
 /// The largest heap the solver held at an output time, and its particles then.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
 struct PeakMemory {
     bytes: usize,
     particles: usize,

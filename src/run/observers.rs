@@ -2,16 +2,16 @@
 //! `timeseries.csv`, `velocity_profiles.csv` here, the structures' tables in
 //! [`super::structures`]. Measurement reads the solver; it never changes it.
 
-use std::path::Path;
+use serde::{Deserialize, Serialize};
 
-use super::structures::StructureObservers;
+use super::structures::{StructureHistory, StructureObservers};
 use crate::math::Real;
 use crate::measure::envelope::Envelopes;
 use crate::measure::velocity_profile::{ProfileSums, profile_at};
 use crate::measure::{FlowRecord, RunoutTracker};
-use crate::output::OutputError;
 use crate::output::timeseries::TimeseriesWriter;
 use crate::output::velocity_profiles::VelocityProfilesWriter;
+use crate::output::{OutputError, Tables};
 use crate::scenario::Scenario;
 use crate::sph::Solver;
 
@@ -26,6 +26,17 @@ struct StationPlan {
     /// Half the strip's width along x (m).
     half_width: Real,
     sums: ProfileSums,
+}
+
+/// What the observers measured so far: what a checkpoint holds of them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(super) struct ObserversState {
+    records: Vec<FlowRecord>,
+    tracker: RunoutTracker,
+    envelopes: Envelopes,
+    structures: StructureHistory,
+    /// Each station's next profile time (index) and window sums.
+    stations: Vec<(usize, ProfileSums)>,
 }
 
 /// Everything measured at each output time, and the files it goes to.
@@ -44,27 +55,65 @@ pub(super) struct Observers {
 }
 
 impl Observers {
-    /// Creates the tables in `dir`, with their headers.
-    pub fn new(solver: &Solver, scenario: &Scenario, dir: &Path) -> Result<Self, OutputError> {
-        let structures = StructureObservers::new(solver, scenario, dir)?;
-        let stations = station_plans(scenario, solver.numerics().dx);
+    /// Creates the tables, with their headers, and starts with nothing measured; or, given
+    /// the `state` of a checkpoint, continues the tables and the measurements from it.
+    pub fn new(
+        solver: &Solver,
+        scenario: &Scenario,
+        tables: &Tables,
+        state: Option<ObserversState>,
+    ) -> Result<Self, OutputError> {
+        let mut stations = station_plans(scenario, solver.numerics().dx);
         let profiles = if stations.is_empty() {
             None
         } else {
-            Some(VelocityProfilesWriter::create(
-                &dir.join("velocity_profiles.csv"),
-            )?)
+            Some(VelocityProfilesWriter::create(tables)?)
         };
+        let series = TimeseriesWriter::create(tables)?;
+        let Some(state) = state else {
+            return Ok(Self {
+                series,
+                records: Vec::new(),
+                tracker: RunoutTracker::new(),
+                // Bins of one kernel support along s.
+                envelopes: Envelopes::new(solver, 2.0 * solver.numerics().h()),
+                structures: StructureObservers::new(
+                    solver,
+                    scenario,
+                    tables,
+                    StructureHistory::default(),
+                )?,
+                stations,
+                profiles,
+            });
+        };
+        for (st, (next, sums)) in stations.iter_mut().zip(state.stations) {
+            (st.next, st.sums) = (next, sums);
+        }
         Ok(Self {
-            series: TimeseriesWriter::create(&dir.join("timeseries.csv"))?,
-            records: Vec::new(),
-            tracker: RunoutTracker::new(),
-            // Bins of one kernel support along s.
-            envelopes: Envelopes::new(solver, 2.0 * solver.numerics().h()),
-            structures,
+            series,
+            records: state.records,
+            tracker: state.tracker,
+            envelopes: state.envelopes,
+            structures: StructureObservers::new(solver, scenario, tables, state.structures)?,
             stations,
             profiles,
         })
+    }
+
+    /// What they measured so far.
+    pub fn state(&self) -> ObserversState {
+        ObserversState {
+            records: self.records.clone(),
+            tracker: self.tracker.clone(),
+            envelopes: self.envelopes.clone(),
+            structures: self.structures.history.clone(),
+            stations: self
+                .stations
+                .iter()
+                .map(|st| (st.next, st.sums.clone()))
+                .collect(),
+        }
     }
 
     /// Measures the solver's state (reading it only) and appends the rows.

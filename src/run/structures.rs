@@ -2,18 +2,18 @@
 //! `face_pressure.csv`), the approaching flow at each structure's probe (`probes.csv`) and its
 //! dead zone (`dead_zones.csv`) at each output time, and what the summary says of them.
 
-use std::path::Path;
+use serde::{Deserialize, Serialize};
 
 use crate::math::Real;
 use crate::measure::column::{ApproachFlow, approach_flow};
 use crate::measure::dead_zone::{DeadZone, dead_zone};
 use crate::measure::impact::{StructureLoad, structure_loads};
-use crate::output::OutputError;
 use crate::output::dead_zones::DeadZonesWriter;
 use crate::output::face_pressure::FacePressureWriter;
 use crate::output::probes::{ProbeSite, ProbesWriter};
 use crate::output::structures::StructuresWriter;
 use crate::output::summary::{Assessment, StructureSummary};
+use crate::output::{OutputError, Tables};
 use crate::scenario::Scenario;
 use crate::sph::Solver;
 
@@ -42,19 +42,33 @@ pub(super) struct StructureObservers {
     /// The walls' names, in owner order: the scenario's structures, then the end walls.
     wall_names: Vec<String>,
     loads: Option<StructuresWriter>,
-    /// The loads at each output time.
-    pub load_history: Vec<(Real, Vec<StructureLoad>)>,
     plans: Vec<StructurePlan>,
     rest_speed: Real,
     tables: Option<StructureTables>,
-    probe_history: Vec<Vec<ApproachFlow>>,
-    /// Each structure's dead zone at each output time.
-    pub dead_history: Vec<Vec<DeadZone>>,
+    /// What was measured so far.
+    pub history: StructureHistory,
+}
+
+/// What the structures' observers measured so far, one entry per output time: what a
+/// checkpoint holds of them.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub(super) struct StructureHistory {
+    /// The loads of every wall owner but the terrain.
+    pub loads: Vec<(Real, Vec<StructureLoad>)>,
+    /// Each structure's approaching flow.
+    probes: Vec<Vec<ApproachFlow>>,
+    /// Each structure's dead zone.
+    pub dead_zones: Vec<Vec<DeadZone>>,
 }
 
 impl StructureObservers {
-    /// Creates the tables in `dir`, with their headers.
-    pub fn new(solver: &Solver, scenario: &Scenario, dir: &Path) -> Result<Self, OutputError> {
+    /// Creates the tables, with their headers (or continues them), and starts from `history`.
+    pub fn new(
+        solver: &Solver,
+        scenario: &Scenario,
+        tables: &Tables,
+        history: StructureHistory,
+    ) -> Result<Self, OutputError> {
         let wall_names: Vec<String> = solver
             .walls()
             .owners
@@ -65,10 +79,7 @@ impl StructureObservers {
         let loads = if wall_names.is_empty() {
             None
         } else {
-            Some(StructuresWriter::create(
-                &dir.join("structures.csv"),
-                &wall_names,
-            )?)
+            Some(StructuresWriter::create(tables, &wall_names)?)
         };
         let plans: Vec<StructurePlan> = scenario
             .structures
@@ -85,20 +96,18 @@ impl StructureObservers {
             .rest_speed
             .or(scenario.material.rheology.critical_speed())
             .unwrap_or(DEFAULT_REST_SPEED);
-        let tables = if plans.is_empty() {
+        let structure_tables = if plans.is_empty() {
             None
         } else {
-            Some(create_tables(dir, &plans, &wall_names, rest_speed)?)
+            Some(create_tables(tables, &plans, &wall_names, rest_speed)?)
         };
         Ok(Self {
             wall_names,
             loads,
-            load_history: Vec::new(),
             plans,
             rest_speed,
-            tables,
-            probe_history: Vec::new(),
-            dead_history: Vec::new(),
+            tables: structure_tables,
+            history,
         })
     }
 
@@ -113,7 +122,7 @@ impl StructureObservers {
                     .face_pressure
                     .append(t, loads.iter().take(self.plans.len()))?;
             }
-            self.load_history.push((t, loads));
+            self.history.loads.push((t, loads));
         }
         if let Some(tables) = self.tables.as_mut() {
             let flows: Vec<ApproachFlow> = self
@@ -122,21 +131,21 @@ impl StructureObservers {
                 .map(|st| approach_flow(solver, st.probe_s))
                 .collect();
             tables.probes.append(t, &flows)?;
-            self.probe_history.push(flows);
+            self.history.probes.push(flows);
             let zones: Vec<DeadZone> = self
                 .plans
                 .iter()
                 .map(|st| dead_zone(solver, st.s_face, self.rest_speed))
                 .collect();
             tables.dead_zones.append(t, &zones)?;
-            self.dead_history.push(zones);
+            self.history.dead_zones.push(zones);
         }
         Ok(())
     }
 
     /// Each wall's load history, with the assessment of each structure of the scenario.
     pub fn summaries(&self) -> Vec<StructureSummary> {
-        let history = &self.load_history;
+        let history = &self.history.loads;
         self.wall_names
             .iter()
             .enumerate()
@@ -156,8 +165,8 @@ impl StructureObservers {
                     force: &force,
                     pmax: &pmax,
                     peak_pressure,
-                    probes: self.probe_history.iter().map(|p| p[k]).collect(),
-                    dead: self.dead_history.iter().map(|d| d[k]).collect(),
+                    probes: self.history.probes.iter().map(|p| p[k]).collect(),
+                    dead: self.history.dead_zones.iter().map(|d| d[k]).collect(),
                     rest_speed: self.rest_speed,
                 });
                 StructureSummary {
@@ -180,12 +189,12 @@ impl StructureObservers {
 
 /// Creates `face_pressure.csv`, `probes.csv` and `dead_zones.csv`.
 fn create_tables(
-    dir: &Path,
+    tables: &Tables,
     plans: &[StructurePlan],
     wall_names: &[String],
     rest_speed: Real,
 ) -> Result<StructureTables, OutputError> {
-    let face_pressure = FacePressureWriter::create(&dir.join("face_pressure.csv"))?;
+    let face_pressure = FacePressureWriter::create(tables)?;
     let sites: Vec<ProbeSite> = plans
         .iter()
         .zip(wall_names)
@@ -195,9 +204,9 @@ fn create_tables(
             s_face: st.s_face,
         })
         .collect();
-    let probes = ProbesWriter::create(&dir.join("probes.csv"), &sites)?;
+    let probes = ProbesWriter::create(tables, &sites)?;
     let faces: Vec<(&str, Real)> = sites.iter().map(|p| (p.name, p.s_face)).collect();
-    let dead_zones = DeadZonesWriter::create(&dir.join("dead_zones.csv"), rest_speed, &faces)?;
+    let dead_zones = DeadZonesWriter::create(tables, rest_speed, &faces)?;
     Ok(StructureTables {
         face_pressure,
         probes,

@@ -107,20 +107,17 @@ fn terrain_cut(
             support: derived.support_m,
             inlet_end: derived.inflow.as_ref().map(|f| f.s_end_m),
             outflow: (counts.outflow_upstream, counts.outflow_downstream),
-            loads: &observers.structures.load_history,
-            dead_zones: &observers.structures.dead_history,
+            loads: &observers.structures.history.loads,
+            dead_zones: &observers.structures.history.dead_zones,
         })
     })
 }
 
 /// The run's machine-dependent figures.
-pub(super) fn run_info(
-    wall_time: Real,
-    threads: usize,
-    particle_steps: u64,
-    peak: super::PeakMemory,
-) -> RunInfo {
+pub(super) fn run_info(wall_time: Real, threads: usize, tally: &super::Tally) -> RunInfo {
+    let (particle_steps, peak) = (tally.particle_steps, tally.peak);
     RunInfo {
+        resumes: tally.resumes,
         wall_time_s: wall_time,
         threads,
         particle_steps,

@@ -75,6 +75,17 @@ impl Inflow {
         }
     }
 
+    /// Distance of the newest column from the buffer's upstream edge (m): what the inlet
+    /// carries from one step to the next.
+    pub fn newest(&self) -> Real {
+        self.newest
+    }
+
+    /// Sets [`Inflow::newest`], to continue a run from a checkpoint.
+    pub fn set_newest(&mut self, newest: Real) {
+        self.newest = newest;
+    }
+
     /// The stream depth at the inlet, rows · Δx (m).
     pub fn depth(&self) -> Real {
         self.rows as Real * self.dx

@@ -1,12 +1,14 @@
 //! Particle state as a structure of arrays.
 
+use serde::{Deserialize, Serialize};
+
 use crate::math::{Real, Vec2};
 
 /// The state the integrator advances: one entry per particle in each array.
 ///
 /// The solver keeps the arrays sorted by neighbour cell; `id` follows each particle through
 /// the reordering.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Particles {
     /// Position (x = chainage, z) (m).
     pub x: Vec<Vec2>,
@@ -105,6 +107,16 @@ impl Particles {
         self.rho.shrink_to_fit();
         self.m.shrink_to_fit();
         self.id.shrink_to_fit();
+    }
+
+    /// Whether the arrays make one cloud: one entry per particle in each, and every id below
+    /// the next one to be given (a state read back from a file is checked so).
+    pub fn is_consistent(&self) -> bool {
+        let n = self.x.len();
+        [self.u.len(), self.rho.len(), self.m.len(), self.id.len()]
+            .iter()
+            .all(|&k| k == n)
+            && self.id.iter().all(|&id| id < self.next_id)
     }
 
     /// Heap bytes held.

@@ -22,6 +22,7 @@ pub fn run(toml: &str, threads: usize) -> (RunOutcome, tempfile::TempDir) {
         threads,
         force: false,
         interrupt: None,
+        checkpoint_every: None,
     };
     let outcome = run_scene(scene(toml), &opts, &mut |_, _| {}).expect("run");
     (outcome, dir)

@@ -1,7 +1,7 @@
 //! Stage 6, after the integration: the flags it set read in particle order, a diagnosis for
 //! the first particle that broke, the counts of what left, and the removal of those particles.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::Solver;
 use super::integrate::{ESCAPED, GUARDED, LEFT_DOWNSTREAM, LEFT_UPSTREAM, NON_FINITE, OUT_OF_BAND};
@@ -11,7 +11,7 @@ use crate::sph::particles::retain;
 use crate::sph::timestep::TimeStepLimits;
 
 /// Counts of everything that left the domain or triggered a guard.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct GuardCounts {
     /// Times the wall guard put a particle back in front of a wall.
     pub wall_guard: u64,

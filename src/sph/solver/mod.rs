@@ -20,7 +20,7 @@
 //!
 //! Each stage lives in a file of its own, with the `impl Solver` block that runs it: `sort`
 //! (1), `wall_contacts` and `gradient_pass` (2), `time_step` (3), `density_update` and
-//! `density_filter` (4), `force_pass` (5), `integrate` and `check` (6). This file holds the
+//! `density_filter` (4), `force_pass` (5), `integrate` and `check` (6); `state` is what a checkpoint holds. This file holds the
 //! solver's state, its construction and accessors, and the step that runs the stages in turn.
 
 use serde::Serialize;
@@ -44,11 +44,13 @@ mod force_pass;
 mod gradient_pass;
 mod integrate;
 mod sort;
+mod state;
 mod time_step;
 mod wall_contacts;
 
 pub use check::{GuardCounts, SolverError};
 pub use gradient_pass::Stress;
+pub use state::{RestoreError, SolverState};
 pub use wall_contacts::WallContacts;
 
 /// Smallest number of particles handed to one parallel task.
