@@ -258,6 +258,18 @@ fn a_run_directory_holds_one_run_and_force_keeps_the_users_files() {
         "{err}"
     );
     assert_eq!(std::fs::read(run.join("summary.json")).unwrap(), summary);
+    // Refused before the scene is built: a scenario whose DEM is missing is not even read.
+    let missing = TINY.replace(
+        "points = [[0.0, 0.5], [0.5, 0.2], [1.0, 0.15]]",
+        "dem = \"missing.asc\"\npath = \"missing.csv\"",
+    );
+    write(dir.path(), "dem.toml", &missing);
+    let early = talus(&["run", "dem.toml", "-o", "out", "-q"], dir.path());
+    let err = String::from_utf8_lossy(&early.stderr);
+    assert!(
+        err.contains("is not empty") && !err.contains("missing.asc"),
+        "{err}"
+    );
     // With --force, what the first run wrote goes (the station's profiles too: the second run
     // has none), and the user's own files stay.
     write(&run, "notes.txt", "field visit 2026-03-02");

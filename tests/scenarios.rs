@@ -29,18 +29,20 @@ fn every_shipped_scenario_builds() {
     assert!(built.len() >= 7, "{built:?}");
 }
 
-/// The first `seconds` of a shipped scenario at 1, 2 and 4 threads: every table and snapshot
-/// byte for byte the same (summary.json differs only in its wall time and thread count). The
-/// passes sum over neighbours in a fixed order and reduce in fixed shares, so the thread count
-/// must not show in any result; a reduction in thread order would.
-fn same_at_every_thread_count(name: &str, seconds: f64) {
+/// A shipped scenario (its first `seconds`, or to its end) at 1, 2 and 4 threads: every table
+/// and snapshot byte for byte the same (summary.json differs only in its wall time and thread
+/// count). The passes sum over neighbours in a fixed order and reduce in fixed shares, so the
+/// thread count must not show in any result; a reduction in thread order would.
+fn same_at_every_thread_count(name: &str, seconds: Option<f64>) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("scenarios")
         .join(format!("{name}.toml"));
     let mut outputs = Vec::new();
     for threads in [1, 2, 4] {
         let mut scene = prepare(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
-        scene.scenario.end.time = seconds;
+        if let Some(seconds) = seconds {
+            scene.scenario.end.time = seconds;
+        }
         let dir = tempfile::tempdir().expect("temp dir");
         let options = RunOptions {
             out_dir: dir.path().to_path_buf(),
@@ -97,15 +99,43 @@ fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
 
 #[test]
 fn granular_slope_is_the_same_at_1_2_and_4_threads() {
-    same_at_every_thread_count("granular_slope", 0.3);
+    same_at_every_thread_count("granular_slope", Some(0.3));
 }
 
 #[test]
 fn fed_flume_with_a_weir_is_the_same_at_1_2_and_4_threads() {
-    same_at_every_thread_count("lachamp2002_flume_inflow", 0.1);
+    same_at_every_thread_count("lachamp2002_flume_inflow", Some(0.1));
 }
 
 #[test]
 fn dam_break_is_the_same_at_1_2_and_4_threads() {
-    same_at_every_thread_count("dam_break_water", 0.05);
+    same_at_every_thread_count("dam_break_water", Some(0.05));
+}
+
+/// Every shipped scenario to its end at 1, 2 and 4 threads: an hour or more on two cores, so
+/// not in CI (which runs the three above). `cargo test --release --test scenarios --
+/// --ignored` runs it; docs/validation.md records the last run.
+#[test]
+#[ignore]
+fn every_shipped_scenario_to_its_end_is_the_same_at_1_2_and_4_threads() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| {
+            let path = e.unwrap().path();
+            let stem = path.file_stem()?.to_string_lossy().into_owned();
+            path.extension()
+                .is_some_and(|x| x == "toml")
+                .then_some(stem)
+        })
+        .collect();
+    names.sort();
+    for name in &names {
+        let started = std::time::Instant::now();
+        same_at_every_thread_count(name, None);
+        eprintln!(
+            "{name}: the same at 1, 2 and 4 threads ({:.0} s for the three runs)",
+            started.elapsed().as_secs_f64()
+        );
+    }
 }

@@ -12,7 +12,7 @@ use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
 use talus::measure::cut::CutInfluence;
 use talus::output::summary::{Status, Summary};
-use talus::run::{RunError, RunOptions, checkpoint_of, prepare, run_scene};
+use talus::run::{RunError, RunOptions, check_directory, checkpoint_of, prepare, run_scene};
 use talus::scenario::scene::DerivedNumerics;
 
 use super::exit::{CliError, INTERRUPTED};
@@ -51,16 +51,19 @@ pub struct RunArgs {
 /// Runs the scenario, writes its run directory and (unless `--no-report`) its report; a run
 /// that the solver stopped is [`CliError::Stopped`], after its files are written.
 pub fn run(args: RunArgs) -> Result<(), CliError> {
-    let scene = prepare(&args.scenario)?;
     let out_dir = args
         .out
         .clone()
         .unwrap_or_else(|| super::default_run_dir(&args.scenario, ""));
+    let what = format!("running {}", args.scenario.display());
+    // A directory in use is refused before the scene is built (a DEM may take a while).
+    check_directory(&out_dir, args.force).map_err(|e| refused(e, &what))?;
+    let scene = prepare(&args.scenario)?;
     if !args.quiet {
         say_start(&args.scenario, &scene.derived, &out_dir);
     }
     let part = Part {
-        what: format!("running {}", args.scenario.display()),
+        what,
         out_dir,
         threads: args.threads,
         force: args.force,
@@ -149,10 +152,18 @@ impl Part {
         let interrupt = interrupt_on_signals();
         let heard = Arc::clone(&interrupt);
         let mut told = false;
+        let mut rate = RateNote::new();
         let mut progress = move |t: f64, t_end: f64| {
             if let Some(b) = &bar_ref {
                 b.set_position((1000.0 * t / t_end) as u64);
                 b.set_message(format!("t = {t:.3} / {t_end} s"));
+            }
+            if let Some(note) = rate.due(t, t_end) {
+                match &bar_ref {
+                    Some(b) => b.println(note),
+                    None if !quiet => eprintln!("{note}"),
+                    None => {}
+                }
             }
             if !told && heard.load(Ordering::Relaxed) {
                 told = true;
@@ -173,15 +184,7 @@ impl Part {
             interrupt: Some(interrupt),
             checkpoint_every,
         };
-        let outcome = body(&options, &mut progress).map_err(|e| {
-            match e {
-                RunError::NotEmpty { .. } => CliError::Input(anyhow!(
-                    "{e}; pass --force to remove what a run wrote there (other files are kept), or choose another -o"
-                )),
-                e => CliError::from(e),
-            }
-            .context(what)
-        })?;
+        let outcome = body(&options, &mut progress).map_err(|e| refused(e, &what))?;
         if let Some(b) = bar {
             b.finish_and_clear();
         }
@@ -215,6 +218,67 @@ impl Part {
             (None, _) => Ok(()),
         }
     }
+}
+
+/// The cost of a run at the rate measured over its first seconds, said once: the wall time to
+/// its end time if the step stays as it is (a run may end sooner, at rest or steady).
+struct RateNote {
+    began: std::time::Instant,
+    /// Simulated time when this part of the run began (s); `None` until the first call.
+    t0: Option<f64>,
+    said: bool,
+}
+
+impl RateNote {
+    /// Wall time measured before the rate is said (s): long enough to cover the start-up
+    /// steps, short enough to be read before a coffee.
+    const AFTER_S: f64 = 5.0;
+
+    fn new() -> Self {
+        Self {
+            began: std::time::Instant::now(),
+            t0: None,
+            said: false,
+        }
+    }
+
+    /// The note, once, at the first call after [`RateNote::AFTER_S`] of wall time.
+    fn due(&mut self, t: f64, t_end: f64) -> Option<String> {
+        let t0 = *self.t0.get_or_insert(t);
+        let wall = self.began.elapsed().as_secs_f64();
+        if self.said || wall < Self::AFTER_S || t <= t0 || t >= t_end {
+            return None;
+        }
+        self.said = true;
+        let rest = wall * (t_end - t) / (t - t0);
+        Some(format!(
+            "  rate: {:.3e} s simulated per wall second; at this rate the end time is {} away (sooner if the flow comes to rest or to a steady state, later if the step shrinks)",
+            (t - t0) / wall,
+            wall_time(rest)
+        ))
+    }
+}
+
+/// A wall time in words: seconds, minutes or hours.
+fn wall_time(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.0} min", s / 60.0)
+    } else {
+        format!("{:.1} h", s / 3600.0)
+    }
+}
+
+/// The exit of a run that could not be made, in the context of `what` it was doing.
+fn refused(e: RunError, what: &str) -> CliError {
+    match e {
+        RunError::NotEmpty { .. } => CliError::Input(anyhow!(
+            "{e}; pass --force to remove what a run wrote there (other files are kept), or choose another -o"
+        )),
+        e => CliError::from(e),
+    }
+    .context(what.to_string())
 }
 
 /// A flag that SIGINT and SIGTERM set, for the run to stop after the step in progress and

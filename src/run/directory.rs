@@ -201,15 +201,16 @@ impl RunDirectory {
     }
 }
 
-/// Makes `path` ready for one run: created when missing, taken as it is when empty. A directory
-/// that holds anything is refused, unless `force`: then every file of [`WRITTEN`] in it (and
-/// every temporary of one, left by a process killed while writing) is removed, and the folders
-/// of the list that this leaves empty; anything else is kept.
-fn claim(path: &Path, force: bool) -> Result<(), RunError> {
-    std::fs::create_dir_all(path).map_err(OutputError::at(path))?;
+/// Whether the directory `path` is free for a run: `true` when it is missing or empty, `false`
+/// when it holds files and `force` is set; [`RunError::NotEmpty`] when it holds files and
+/// `force` is not. Nothing is changed.
+pub(super) fn vacant(path: &Path, force: bool) -> Result<bool, RunError> {
+    if !path.exists() {
+        return Ok(true);
+    }
     let mut entries = entry_names(path)?;
     if entries.is_empty() {
-        return Ok(());
+        return Ok(true);
     }
     if !force {
         entries.sort();
@@ -218,6 +219,18 @@ fn claim(path: &Path, force: bool) -> Result<(), RunError> {
             entries: entries.len(),
             first: entries.swap_remove(0).to_string_lossy().into_owned(),
         });
+    }
+    Ok(false)
+}
+
+/// Makes `path` ready for one run: created when missing, taken as it is when empty. A directory
+/// that holds anything is refused, unless `force`: then every file of [`WRITTEN`] in it (and
+/// every temporary of one, left by a process killed while writing) is removed, and the folders
+/// of the list that this leaves empty; anything else is kept.
+fn claim(path: &Path, force: bool) -> Result<(), RunError> {
+    std::fs::create_dir_all(path).map_err(OutputError::at(path))?;
+    if vacant(path, force)? {
+        return Ok(());
     }
     for folder in std::iter::once(None).chain(folders().map(Some)) {
         let dir = folder.map_or_else(|| path.to_path_buf(), |f| path.join(f));

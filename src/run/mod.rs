@@ -114,6 +114,13 @@ pub struct RunOutcome {
     pub final_particles: Vec<(Real, Real, Real)>,
 }
 
+/// Refuses the run directory `dir` early, before a scene is built, when it holds files and
+/// `force` is not set ([`RunError::NotEmpty`]); nothing is changed either way. The run
+/// checks again when it starts.
+pub fn check_directory(dir: &Path, force: bool) -> Result<(), RunError> {
+    directory::vacant(dir, force).map(|_| ())
+}
+
 /// Loads and builds a scene from a scenario file.
 pub fn prepare(path: &Path) -> Result<Scene, ScenarioError> {
     let scenario = Scenario::load(path)?;
