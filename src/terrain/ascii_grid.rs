@@ -71,6 +71,17 @@ pub fn parse(text: &str, origin: &str) -> Result<Grid, TerrainError> {
             }
             // Rows come from the north; the grid stores them from the south.
             let (row_from_north, col) = (count / ncols, count % ncols);
+            // NaN is nodata (as in every grid); an infinity is no elevation.
+            if v.is_infinite() && Some(v) != h.nodata {
+                return Err(err(
+                    k + 1,
+                    format!(
+                        "row {} from the north, column {}: expected an elevation or nodata, found `{tok}`",
+                        row_from_north + 1,
+                        col + 1
+                    ),
+                ));
+            }
             let row = nrows - 1 - row_from_north;
             z[row * ncols + col] = if Some(v) == h.nodata { Real::NAN } else { v };
             count += 1;
@@ -140,14 +151,37 @@ fn parse_header<'a>(
                 )
             })
         };
+        // A size is a whole number of cells; a coordinate and the cell size are finite.
+        let cells = || {
+            let v = num()?;
+            if v.fract() == 0.0 && (0.0..1e15).contains(&v) {
+                Ok(v as usize)
+            } else {
+                Err(err(
+                    k + 1,
+                    format!("header `{key}`: expected a whole number of cells, found `{value}`"),
+                ))
+            }
+        };
+        let finite = || {
+            let v = num()?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(err(
+                    k + 1,
+                    format!("header `{key}`: expected a finite number, found `{value}`"),
+                ))
+            }
+        };
         match key.to_ascii_lowercase().as_str() {
-            "ncols" => ncols = Some(num()? as usize),
-            "nrows" => nrows = Some(num()? as usize),
-            "xllcorner" => x = Some((num()?, true)),
-            "xllcenter" => x = Some((num()?, false)),
-            "yllcorner" => y = Some((num()?, true)),
-            "yllcenter" => y = Some((num()?, false)),
-            "cellsize" => cell = Some(num()?),
+            "ncols" => ncols = Some(cells()?),
+            "nrows" => nrows = Some(cells()?),
+            "xllcorner" => x = Some((finite()?, true)),
+            "xllcenter" => x = Some((finite()?, false)),
+            "yllcorner" => y = Some((finite()?, true)),
+            "yllcenter" => y = Some((finite()?, false)),
+            "cellsize" => cell = Some(finite()?),
             "nodata_value" => nodata = Some(num()?),
             other => return Err(err(k + 1, format!("unknown header key `{other}`"))),
         }
@@ -159,11 +193,22 @@ fn parse_header<'a>(
     let cell = cell.ok_or_else(|| missing("cellsize"))?;
     let x = x.ok_or_else(|| missing("xllcorner or xllcenter"))?;
     let y = y.ok_or_else(|| missing("yllcorner or yllcenter"))?;
-    if ncols < 2 || nrows < 2 || cell.is_nan() || cell <= 0.0 {
+    if ncols < 2 || nrows < 2 || cell <= 0.0 {
         return Err(err(
             1,
             format!(
                 "expected at least 2 × 2 cells of positive size, found {ncols} × {nrows} cells of {cell}"
+            ),
+        ));
+    }
+    // The far corner too: an origin near the largest double plus the grid's extent overflows.
+    let far = [(x.0, ncols), (y.0, nrows)].map(|(v, n)| v + (n as Real + 1.0) * cell);
+    if !far.iter().all(|v| v.is_finite()) {
+        return Err(err(
+            1,
+            format!(
+                "the grid from ({:?}, {:?}) over {ncols} × {nrows} cells of {cell:?} reaches beyond the largest coordinate",
+                x.0, y.0
             ),
         ));
     }
