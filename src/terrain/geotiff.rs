@@ -1,7 +1,7 @@
 //! GeoTIFF reader, pure Rust (the `tiff` crate).
 
 use std::fs::File;
-use std::io::BufReader;
+use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::path::Path;
 
 use tiff::decoder::{Decoder, DecodingResult};
@@ -33,10 +33,14 @@ pub fn read(path: &Path) -> Result<Grid, TerrainError> {
         origin: origin.clone(),
         message,
     };
-    let file = File::open(path).map_err(|cause| TerrainError::Io {
+    let io = |cause| TerrainError::Io {
         path: path.to_path_buf(),
         cause,
-    })?;
+    };
+    let mut file = File::open(path).map_err(io)?;
+    let file_len = file.metadata().map_err(io)?.len();
+    check_first_ifd(&mut file, file_len, &err)?;
+    file.rewind().map_err(io)?;
     let mut dec =
         Decoder::new(BufReader::new(file)).map_err(|e| err(format!("not a readable TIFF: {e}")))?;
     let (w, h) = dec.dimensions().map_err(|e| err(e.to_string()))?;
@@ -63,16 +67,39 @@ pub fn read(path: &Path) -> Result<Grid, TerrainError> {
             "expected square, north-up pixels, found {sx} × {sy}"
         )));
     }
+    // The far corner too: a finite origin and size can still reach past the largest double.
+    let far = (x_ref + cols as Real * sx, y_ref - rows as Real * sy);
+    if ![x_ref, y_ref, sx, far.0, far.1]
+        .iter()
+        .all(|v| v.is_finite())
+    {
+        return Err(err(format!(
+            "expected a finite georeference, found pixels of {sx} from ({x_ref}, {y_ref}) to {far:?}"
+        )));
+    }
     let nodata = dec
         .get_tag_ascii_string(Tag::Unknown(GDAL_NODATA))
         .ok()
         .and_then(|s| s.trim().trim_end_matches('\0').parse::<Real>().ok());
+    check_decoded_size(&mut dec, file_len, &err)?;
     let values = samples(&mut dec, &err)?;
     if values.len() != cols * rows {
         return Err(err(format!(
             "expected {} samples, decoded {}",
             cols * rows,
             values.len()
+        )));
+    }
+    // NaN is nodata (as in every grid); an infinity is no elevation.
+    if let Some(k) = values
+        .iter()
+        .position(|v| v.is_infinite() && Some(*v) != nodata)
+    {
+        return Err(err(format!(
+            "pixel at row {} from the north, column {}: expected an elevation or nodata, found {}",
+            k / cols + 1,
+            k % cols + 1,
+            values[k]
         )));
     }
     let z = Grid::south_first(&values, cols, rows, nodata);
@@ -144,6 +171,126 @@ fn georeference(
         scale[0],
         scale[1],
     ))
+}
+
+/// Refuses a first image directory whose entries hold more values than the file: the decoder
+/// reserves room for an entry's count of values (up to 256 MiB) before it reads them. Classic
+/// TIFF (12-byte entries, 4-byte values inline) and BigTIFF (20-byte entries, 8 inline); a file
+/// that is neither is left to the decoder's message.
+fn check_first_ifd(
+    file: &mut File,
+    file_len: u64,
+    err: &impl Fn(String) -> TerrainError,
+) -> Result<(), TerrainError> {
+    let mut head = [0u8; 16];
+    if file.read_exact(&mut head).is_err() {
+        return Ok(());
+    }
+    let big_endian = match &head[..2] {
+        b"MM" => true,
+        b"II" => false,
+        _ => return Ok(()),
+    };
+    let uint = |b: &[u8]| {
+        let fold = |acc: u64, &c: &u8| (acc << 8) | u64::from(c);
+        if big_endian {
+            b.iter().fold(0, fold)
+        } else {
+            b.iter().rev().fold(0, fold)
+        }
+    };
+    // (offset of the directory, bytes of its count, of an entry's count and value field)
+    let (ifd, count_len, field) = match uint(&head[2..4]) {
+        42 => (uint(&head[4..8]), 2usize, 4usize),
+        43 => (uint(&head[8..16]), 8, 8),
+        _ => return Ok(()),
+    };
+    let entry_len = 4 + 2 * field;
+    let mut read_at = |at: u64, buf: &mut [u8]| {
+        file.seek(SeekFrom::Start(at)).is_ok() && file.read_exact(buf).is_ok()
+    };
+    let mut count = [0u8; 8];
+    if !read_at(ifd, &mut count[..count_len]) {
+        return Ok(());
+    }
+    let entries = uint(&count[..count_len]).min(file_len / entry_len as u64) as usize;
+    let mut table = vec![0u8; entries * entry_len];
+    if !read_at(ifd + count_len as u64, &mut table) {
+        return Ok(());
+    }
+    for (k, e) in table.chunks_exact(entry_len).enumerate() {
+        let (tag, kind) = (uint(&e[0..2]), uint(&e[2..4]));
+        let size: u64 = match kind {
+            1 | 2 | 6 | 7 => 1,
+            3 | 8 => 2,
+            4 | 9 | 11 | 13 => 4,
+            5 | 10 | 12 | 16..=18 => 8,
+            _ => continue,
+        };
+        let values = uint(&e[4..4 + field]);
+        let bytes = values.saturating_mul(size);
+        let offset = uint(&e[4 + field..]);
+        if bytes > field as u64 && offset.saturating_add(bytes) > file_len {
+            return Err(err(format!(
+                "entry {} of the image directory (tag {tag}) holds {values} values of {size} bytes at offset {offset}, past the file's {file_len} bytes",
+                k + 1
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The largest ratio of decoded to stored bytes of each compression this reader decodes:
+/// none 1; PackBits 64 (a 2-byte run codes 128 bytes); LZW 4096 (a 9- to 12-bit code
+/// emits at most a string of the 4096-entry table, rounded up); deflate 1032 (RFC 1951: a
+/// 258-byte match in under 2 bits, zlib's stated limit). Other codes are refused by the
+/// decoder.
+fn largest_ratio(compression: u16) -> Option<u64> {
+    match compression {
+        1 => Some(1),
+        32773 => Some(64),
+        5 => Some(4096),
+        8 | 32946 => Some(1032),
+        _ => None,
+    }
+}
+
+/// Refuses, before the decoder allocates the image, a header whose pixels need more bytes than
+/// its strips or tiles (within the file's `file_len` bytes) can decode to: the decoder sizes its
+/// buffer from the header's dimensions alone.
+fn check_decoded_size(
+    dec: &mut TiffDecoder,
+    file_len: u64,
+    err: &impl Fn(String) -> TerrainError,
+) -> Result<(), TerrainError> {
+    let need = dec
+        .image_buffer_layout()
+        .map_err(|e| err(format!("cannot decode the image: {e}")))?
+        .len as u64;
+    let counts = dec
+        .get_tag_u64_vec(Tag::StripByteCounts)
+        .or_else(|_| dec.get_tag_u64_vec(Tag::TileByteCounts))
+        .map_err(|e| err(format!("no strip or tile byte counts: {e}")))?;
+    let stored = counts
+        .iter()
+        .fold(0u64, |a, &c| a.saturating_add(c))
+        .min(file_len);
+    let compression = dec
+        .find_tag_unsigned::<u16>(Tag::Compression)
+        .ok()
+        .flatten()
+        .unwrap_or(1);
+    // An unknown compression is the decoder's to refuse, with its own message.
+    let Some(ratio) = largest_ratio(compression) else {
+        return Ok(());
+    };
+    if need > stored.saturating_mul(ratio) {
+        let (w, h) = dec.dimensions().unwrap_or((0, 0));
+        return Err(err(format!(
+            "the header's {w} × {h} pixels need {need} bytes, but its strips or tiles hold {stored} bytes, which compression {compression} decodes to at most {ratio} times over"
+        )));
+    }
+    Ok(())
 }
 
 /// The image's samples as reals, row by row from the north.
