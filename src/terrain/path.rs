@@ -54,24 +54,43 @@ pub fn read(path: &Path) -> Result<FlowPath, TerrainError> {
             found: p.vertices.len(),
         });
     }
+    // The CSV reader names the line; a vertex of a shapefile (raw doubles) is named here.
+    if let Some((k, &(x, y))) = p
+        .vertices
+        .iter()
+        .enumerate()
+        .find(|(_, (x, y))| !(x.is_finite() && y.is_finite()))
+    {
+        return Err(TerrainError::NotFinite {
+            origin: p.origin,
+            at: format!("vertex {}", k + 1),
+            value: if x.is_finite() { y } else { x },
+        });
+    }
     Ok(p)
 }
 
 /// The first part of the first polyline of a shapefile (pure Rust, the `shapefile` crate);
 /// Z and M polylines give their x, y. The CRS of an ESRI `.prj` (WKT without an EPSG
 /// authority) stays unknown.
+/// The `.shx` index beside it is not read: the records follow each other in the `.shp`.
 fn read_shapefile(path: &Path, origin: &str) -> Result<FlowPath, TerrainError> {
     use shapefile::Shape;
-    let shapes = shapefile::read_shapes(path).map_err(|e| match e {
-        shapefile::Error::IoError(cause) => TerrainError::Io {
-            path: path.to_path_buf(),
-            cause,
-        },
-        other => TerrainError::Raster {
-            origin: origin.into(),
-            message: format!("not a readable shapefile: {other}"),
-        },
-    })?;
+    let io = |cause| TerrainError::Io {
+        path: path.to_path_buf(),
+        cause,
+    };
+    let bytes = std::fs::read(path).map_err(io)?;
+    check_shp_counts(&bytes, origin)?;
+    let shapes = shapefile::ShapeReader::new(std::io::Cursor::new(bytes))
+        .and_then(|r| r.read())
+        .map_err(|e| match e {
+            shapefile::Error::IoError(cause) => io(cause),
+            other => TerrainError::Raster {
+                origin: origin.into(),
+                message: format!("not a readable shapefile: {other}"),
+            },
+        })?;
     let first = shapes.iter().find_map(|s| match s {
         Shape::Polyline(p) => p
             .parts()
@@ -96,6 +115,70 @@ fn read_shapefile(path: &Path, origin: &str) -> Result<FlowPath, TerrainError> {
         epsg: None,
         origin: origin.into(),
     })
+}
+
+/// The point and part counts of a shapefile's records against the bytes each record holds,
+/// before the `shapefile` crate reserves room for as many as a header says: a point takes at
+/// least 16 bytes and a part 4, after 44 bytes of shape type, bounding box and counts (ESRI
+/// Shapefile Technical Description, 1998, Table 6 and after).
+fn check_shp_counts(bytes: &[u8], origin: &str) -> Result<(), TerrainError> {
+    let word = |at: usize, big: bool| -> Option<u64> {
+        let b: [u8; 4] = bytes.get(at..at.checked_add(4)?)?.try_into().ok()?;
+        Some(u64::from(if big {
+            u32::from_be_bytes(b)
+        } else {
+            u32::from_le_bytes(b)
+        }))
+    };
+    // The file's length in its header, in 16-bit words; the crate reads records up to it.
+    let end = word(24, true).map_or(0, |w| (2 * w).min(bytes.len() as u64)) as usize;
+    let (mut at, mut record) = (100usize, 0);
+    while at + 8 <= end {
+        record += 1;
+        let len = word(at + 4, true).map_or(0, |w| 2 * w);
+        let content = at + 8;
+        let counts = match word(content, false) {
+            // Polyline, polygon, multipatch (plain, Z, M): counts of parts and points.
+            Some(3 | 5 | 13 | 15 | 23 | 25 | 31) => {
+                word(content + 36, false).zip(word(content + 40, false))
+            }
+            // Multipoint: a count of points.
+            Some(8 | 18 | 28) => word(content + 36, false).map(|n| (0, n)),
+            _ => None,
+        };
+        let err = |message: String| TerrainError::Raster {
+            origin: origin.into(),
+            message: format!("record {record} {message}"),
+        };
+        if let Some((parts, points)) = counts {
+            let need = 44 + 4 * parts + 16 * points;
+            if need > len {
+                return Err(err(format!(
+                    "counts {points} points in {parts} parts, at least {need} bytes, but its header gives it {len} bytes"
+                )));
+            }
+            // Each part starts at the index of its first point: from 0, growing, within the
+            // points (the crate sizes each part from them).
+            let mut previous = 0;
+            for k in 0..parts as usize {
+                let start = word(content + 44 + 4 * k, false).unwrap_or(u64::MAX);
+                if (k == 0 && start != 0) || start < previous || start > points {
+                    return Err(err(format!(
+                        "part {}: starts at point index {start}, expected {} of its {points} points",
+                        k + 1,
+                        if k == 0 {
+                            "0, the first".to_string()
+                        } else {
+                            format!("from {previous} to {points}")
+                        }
+                    )));
+                }
+                previous = start;
+            }
+        }
+        at = content.saturating_add(len as usize);
+    }
+    Ok(())
 }
 
 fn parse_csv(text: &str, origin: &str) -> Result<FlowPath, TerrainError> {
