@@ -40,6 +40,26 @@ pub(super) fn check_profile_bins(
     Ok(())
 }
 
+/// The bins of the wall index over `span` (m), the profile and the structure `key` of
+/// height `height` (m): the structure rises along the bed's normal, so on a slope its top
+/// leans out along the profile, by height · sin θ.
+pub(super) fn check_structure_bins(
+    key: &str,
+    height: Real,
+    span: (Real, Real),
+    support: Real,
+    src: Source,
+) -> Result<(), ScenarioError> {
+    let bins = (span.1 - span.0 + 2.0 * support) / support + 1.0;
+    if bins > MAX_PROFILE_BINS as Real || !bins.is_finite() {
+        return Err(src.invalid(format!(
+            "{key}.height = {height:?} m: the structure rises normal to the bed and its walls reach from s = {:.3e} m to {:.3e} m, {bins:.3e} bins of the wall index at one per kernel support (2h = {support:.3e} m), more than the {MAX_PROFILE_BINS} it takes; a lower structure would fit",
+            span.0, span.1
+        )));
+    }
+    Ok(())
+}
+
 /// The particles the release blocks and the inlet will place (the inlet's over its feeding
 /// time, `inflow.until` or `end.time`), against `guards.max_particles` and the memory the
 /// machine has free; returns the estimate.
@@ -67,6 +87,14 @@ pub(super) fn check_particles(
         total += n;
         if n > largest.1 {
             largest = ("inflow".into(), n);
+        }
+        // The inlet's buffer, rows across the depth by a kernel support and a spacing along
+        // the bed, is filled at the start.
+        let columns = (2.0 * scenario.numerics.h() / dx).ceil() + 1.0;
+        let buffer = super::inflow::inlet_rows(f.thickness, dx) as Real * columns;
+        total += buffer;
+        if buffer > largest.1 {
+            largest = ("the inlet's buffer, inflow.thickness".into(), buffer);
         }
     }
     let (what, _) = &largest;

@@ -79,6 +79,11 @@ fn structure_polygons(
             angle,
             st.height + 2.0 * support,
         );
+        let (lo, hi) = poly
+            .vertices
+            .iter()
+            .fold((s0, s1), |(lo, hi), v| (lo.min(v.x), hi.max(v.x)));
+        super::size::check_structure_bins(&key, st.height, (lo, hi), support, src)?;
         for v in &poly.vertices {
             *z_hi = z_hi.max(v.y);
         }
