@@ -96,8 +96,15 @@ pub fn campaign(t: &Target) {
     let mut stats = Stats::default();
     // Every seed as it is: the shipped files, and every input that once was a finding.
     for s in &seeds {
-        if let Err(why) = case(t, &work, &s.ext, &s.bytes, &mut stats) {
-            panic!("tests/corpus/{}/{}: {why}", t.name, s.name);
+        match case(t, &work, &s.ext, &s.bytes, &mut stats) {
+            Err(why) => panic!("tests/corpus/{}/{}: {why}", t.name, s.name),
+            // A shipped file that is refused would seed only refusals.
+            Ok(accepted) => assert!(
+                accepted || s.name.starts_with("finding_"),
+                "tests/corpus/{}/{} is refused",
+                t.name,
+                s.name
+            ),
         }
     }
     let cases = std::env::var(ENV_CASES)
@@ -121,7 +128,9 @@ pub fn campaign(t: &Target) {
     let result = runner.run(&strategy, |(i, muts): (usize, Vec<Mutation>)| {
         let s = &seeds[i];
         let bytes = apply(&s.bytes, &muts);
-        case(t, &work, &s.ext, &bytes, &mut stats.borrow_mut()).map_err(TestCaseError::fail)
+        case(t, &work, &s.ext, &bytes, &mut stats.borrow_mut())
+            .map(drop)
+            .map_err(TestCaseError::fail)
     });
     if let Err(e) = result {
         let TestError::Fail(why, (i, muts)) = e else {
@@ -192,8 +201,15 @@ fn quiet_cases() {
     });
 }
 
-/// One case: `bytes` written as the input file and read; Err says what was wrong.
-fn case(t: &Target, work: &Path, ext: &str, bytes: &[u8], stats: &mut Stats) -> Result<(), String> {
+/// One case: `bytes` written as the input file and read; whether it was accepted, or what was
+/// wrong.
+fn case(
+    t: &Target,
+    work: &Path,
+    ext: &str,
+    bytes: &[u8],
+    stats: &mut Stats,
+) -> Result<bool, String> {
     let file = work.join(format!("input.{ext}"));
     std::fs::write(&file, bytes).unwrap();
     alloc::set_case_file(&file);
@@ -204,6 +220,7 @@ fn case(t: &Target, work: &Path, ext: &str, bytes: &[u8], stats: &mut Stats) -> 
     IN_CASE.with(|c| c.set(false));
     stats.slowest = stats.slowest.max(start.elapsed());
     stats.peak = stats.peak.max(peak);
+    let mut accepted = true;
     match outcome {
         Err(p) => {
             let msg = p
@@ -214,6 +231,7 @@ fn case(t: &Target, work: &Path, ext: &str, bytes: &[u8], stats: &mut Stats) -> 
             return Err(format!("panicked: {msg}"));
         }
         Ok(Err(message)) => {
+            accepted = false;
             stats.refused += 1;
             // Bad input is an error naming the file (and the key, line or cell).
             if !message.contains(&format!("input.{ext}")) {
@@ -229,5 +247,5 @@ fn case(t: &Target, work: &Path, ext: &str, bytes: &[u8], stats: &mut Stats) -> 
             bytes.len()
         ));
     }
-    Ok(())
+    Ok(accepted)
 }
