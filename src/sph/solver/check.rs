@@ -173,18 +173,29 @@ impl Solver {
     /// Reads the integration's flags: a diagnosis for the first particle with a non-finite
     /// value or a density out of its band, then the guard and outflow counts, the escaped
     /// share's check, and the removal of the particles that left.
+    ///
+    /// The counts of what left and the particles in the domain stay one mass balance at every
+    /// stop: a broken particle stops the step before anything is counted as leaving (the
+    /// particles that would have left are still in the domain), and when too many escaped,
+    /// the escaped particles are removed before the error is returned (their mass counted
+    /// once, as escaped).
     pub(super) fn check_and_remove(&mut self, dt: Real) -> Result<(), SolverError> {
+        if let Some(i) = self
+            .flags
+            .iter()
+            .position(|f| f & (NON_FINITE | OUT_OF_BAND) != 0)
+        {
+            return Err(if self.flags[i] & NON_FINITE != 0 {
+                self.non_finite(i, dt)
+            } else {
+                self.density_out_of_band(i)
+            });
+        }
         let mut leaving = false;
         let mut last_escape = None;
         for (i, &f) in self.flags.iter().enumerate() {
             if f == 0 {
                 continue;
-            }
-            if f & NON_FINITE != 0 {
-                return Err(self.non_finite(i, dt));
-            }
-            if f & OUT_OF_BAND != 0 {
-                return Err(self.density_out_of_band(i));
             }
             if f & GUARDED != 0 {
                 self.counts.wall_guard += 1;
@@ -205,13 +216,12 @@ impl Solver {
                 last_escape = Some(i);
             }
         }
-        if let Some(i) = last_escape {
-            self.check_escaped(i)?;
-        }
+        // The diagnosis reads the particle before it is removed.
+        let escaped = last_escape.map_or(Ok(()), |i| self.check_escaped(i));
         if leaving {
             self.remove_leaving();
         }
-        Ok(())
+        escaped
     }
 
     /// The diagnosis of particle `i`, with a non-finite value after a step of `dt`.
