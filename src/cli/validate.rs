@@ -43,9 +43,13 @@ impl From<ViscousStep> for ViscousStepArg {
 #[derive(clap::Args)]
 pub struct ValidateArgs {
     /// The CI-sized subset (a few minutes) instead of the whole set.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "stress")]
     pub quick: bool,
-    /// Report directory. Default: validation/quick or validation/full.
+    /// The stress suite instead: scenes where SPH methods fail, each expected to hold or to
+    /// stop with a named cause (docs/stress.md).
+    #[arg(long)]
+    pub stress: bool,
+    /// Report directory. Default: validation/quick, validation/full or validation/stress.
     #[arg(short, long)]
     pub out: Option<PathBuf>,
     /// Worker threads in all, shared by the `--jobs`; 0 uses all cores.
@@ -53,7 +57,7 @@ pub struct ValidateArgs {
     pub threads: usize,
     /// Only this case of the set (repeat for several), e.g. `flume_weirs`. The quick set:
     /// bagnold, paper_film, dam_break, stream_on_wall; the full set adds flume_slopes,
-    /// flume_weirs and flume_options.
+    /// flume_weirs and flume_options; the stress set's are listed in docs/stress.md.
     #[arg(long = "case")]
     pub cases: Vec<String>,
     /// Runs of one case at once, sharing the threads (a sweep of small scenes goes
@@ -81,10 +85,15 @@ pub struct ValidateArgs {
 /// [`CliError::Stopped`].
 pub fn validate(args: ValidateArgs) -> Result<(), CliError> {
     let dir = args.out.unwrap_or_else(|| {
-        PathBuf::from("validation").join(if args.quick { "quick" } else { "full" })
+        PathBuf::from("validation").join(match (args.stress, args.quick) {
+            (true, _) => "stress",
+            (false, true) => "quick",
+            (false, false) => "full",
+        })
     });
     let options = ValidateOptions {
         full: !args.quick,
+        stress: args.stress,
         cases: args.cases,
         threads: args.threads,
         jobs: args.jobs,

@@ -11,6 +11,7 @@ use crate::output::report::Table;
 use crate::output::{OutputError, atomic};
 use crate::run::run_into_own_folder;
 use crate::scenario::{Scenario, Scene};
+use crate::sph::SolverError;
 
 /// Summary and records of one run.
 pub(super) struct Ran {
@@ -99,27 +100,52 @@ impl Validator {
         threads: usize,
         init: impl FnOnce(&mut crate::sph::Solver),
     ) -> Result<Ran, ValidateError> {
-        let err = |message: String| ValidateError::Case {
-            case: name.to_string(),
-            message,
-        };
+        let path = self.write_scenario(name, toml)?;
+        let scenario = Scenario::parse(toml, &path).map_err(|e| case_error(name, e))?;
+        let mut scene = Scene::build(scenario, &path).map_err(|e| case_error(name, e))?;
+        init(&mut scene.solver);
+        let (ran, failure) = self.run_built(name, scene, threads)?;
+        match failure {
+            Some(f) => Err(case_error(name, format!("the run stopped: {f}"))),
+            None => Ok(ran),
+        }
+    }
+
+    /// Writes `toml` as `runs/name/scenario.toml`; returns its path.
+    pub(super) fn write_scenario(&self, name: &str, toml: &str) -> Result<PathBuf, ValidateError> {
         let scene_dir = self.dir.join("runs").join(name);
         std::fs::create_dir_all(&scene_dir).map_err(OutputError::at(&scene_dir))?;
         let path = scene_dir.join("scenario.toml");
         atomic::write(&path, toml)?;
-        let scenario = Scenario::parse(toml, &path).map_err(|e| err(e.to_string()))?;
-        let mut scene = Scene::build(scenario, &path).map_err(|e| err(e.to_string()))?;
-        init(&mut scene.solver);
+        Ok(path)
+    }
+
+    /// Runs the built `scene` of case `name` into `runs/name` (beside the scenario that
+    /// `write_scenario` put there): its results, and the guard's diagnosis if a guard stopped
+    /// it (every output is written either way).
+    pub(super) fn run_built(
+        &self,
+        name: &str,
+        scene: Scene,
+        threads: usize,
+    ) -> Result<(Ran, Option<SolverError>), ValidateError> {
+        let scene_dir = self.dir.join("runs").join(name);
         // The case's own folder holds the scenario just written beside the run's files.
         let outcome =
-            run_into_own_folder(scene, &scene_dir, threads).map_err(|e| err(e.to_string()))?;
-        if let Some(f) = outcome.failure {
-            return Err(err(format!("the run stopped: {f}")));
-        }
-        Ok(Ran {
+            run_into_own_folder(scene, &scene_dir, threads).map_err(|e| case_error(name, e))?;
+        let ran = Ran {
             summary: outcome.summary,
             scene_dir,
             solver_particles: outcome.final_particles,
-        })
+        };
+        Ok((ran, outcome.failure))
+    }
+}
+
+/// An error of case `name` saying `message`.
+fn case_error(name: &str, message: impl ToString) -> ValidateError {
+    ValidateError::Case {
+        case: name.to_string(),
+        message: message.to_string(),
     }
 }

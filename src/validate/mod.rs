@@ -6,7 +6,8 @@
 //! a steady stream turned by a tall wall against the momentum balance. The full set adds the
 //! Bagnold resolution series and the founding paper's flume: steady depth against slope (the
 //! paper's Fig. 3), the dead-zone length against the weir height (Fig. 5), and one table
-//! comparing the model options on the 1 cm weir (Figs. 6–7).
+//! comparing the model options on the 1 cm weir (Figs. 6–7). The stress set (`--stress`) runs
+//! scenes where SPH methods fail, each expected to hold or to stop with a named cause.
 //!
 //! ## Where things are
 //!
@@ -19,6 +20,8 @@
 //! - `flume/`: the founding paper's flume (its scene and model options in `flume/mod.rs`;
 //!   Fig. 3 in `slopes.rs`, Fig. 5 in `weirs.rs`, the options' table in `options.rs` with
 //!   Figs. 6–7 in `profile_pressure.rs`; window profiles in `layers.rs`).
+//! - `stress/`: the stress suite (a case's run and checks in `stress/mod.rs`, the cases and
+//!   their scenes in `stress/cases.rs`).
 //!
 //! `jobs.rs` runs scenarios (one or several at once); `report.rs` writes the checks and
 //! figures. A new case is a file with its `impl Validator` method, listed in `cases` (below).
@@ -35,11 +38,13 @@ mod jobs;
 mod paper_film;
 mod report;
 mod stream_on_wall;
+mod stress;
 mod strip;
 
 pub use dam_break::{DAM_BREAK, MARTIN_MOYCE};
 pub use flume::FlumeNumerics;
 pub use stream_on_wall::STREAM_ON_TALL_WALL;
+pub use stress::{Built, CASES as STRESS_CASES, Ended, Expect, Judged, StressCase, StressRow};
 pub use strip::PeriodicStrip;
 
 /// One compared quantity.
@@ -79,7 +84,7 @@ pub enum ValidateError {
     UnknownCase {
         /// The name asked for.
         case: String,
-        /// `full` or `quick`.
+        /// `full`, `quick` or `stress`.
         set: &'static str,
         /// The set's cases, comma-separated.
         known: String,
@@ -94,6 +99,8 @@ pub enum ValidateError {
 pub struct Validation {
     /// Every check.
     pub checks: Vec<Check>,
+    /// The stress suite's table, a row per case (empty unless it ran).
+    pub stress: Vec<StressRow>,
     /// The report (Markdown).
     pub report: PathBuf,
 }
@@ -118,6 +125,8 @@ pub fn viscous_step_key(v: ViscousStep) -> &'static str {
 pub struct ValidateOptions {
     /// Every case (true) or the quick set.
     pub full: bool,
+    /// The stress suite instead (`full` is then ignored).
+    pub stress: bool,
     /// Only these cases of the set (empty: all of them).
     pub cases: Vec<String>,
     /// Worker threads in all (0: all cores).
@@ -135,7 +144,9 @@ impl ValidateOptions {
     /// The command line that makes this report in `dir`.
     pub fn command_line(&self, dir: &Path) -> String {
         let mut c = String::from("talus validate");
-        if !self.full {
+        if self.stress {
+            c += " --stress";
+        } else if !self.full {
             c += " --quick";
         }
         for case in &self.cases {
@@ -171,6 +182,7 @@ pub fn validate(
         flume: options.flume,
         checks: Vec::new(),
         figures: Vec::new(),
+        stress_rows: Vec::new(),
     };
     let cases = selected(options)?;
     std::fs::create_dir_all(dir).map_err(OutputError::at(dir))?;
@@ -193,47 +205,68 @@ pub fn validate(
     let report = v.write_report(&options.command_line(dir))?;
     Ok(Validation {
         checks: v.checks,
+        stress: v.stress_rows,
         report,
     })
 }
 
 /// A case: runs its scenarios and pushes its checks and figures.
-type CaseFn = fn(&mut Validator) -> Result<(), ValidateError>;
+type CaseFn = Box<dyn Fn(&mut Validator) -> Result<(), ValidateError>>;
 
-/// Every case of the full set (`full`) or of the quick one, in the report's order. The quick
-/// set runs the strip cases at their coarsest resolution only.
-fn cases(full: bool) -> Vec<(&'static str, CaseFn)> {
-    if full {
-        vec![
-            ("bagnold", |v| v.bagnold(&[10, 20, 40])),
-            ("paper_film", |v| v.paper_film(&[10, 20, 40], true)),
-            ("dam_break", Validator::dam_break),
-            ("stream_on_wall", Validator::stream_on_wall),
-            ("flume_slopes", Validator::flume_slopes),
-            ("flume_weirs", Validator::flume_weirs),
-            ("flume_options", Validator::flume_options),
-        ]
-    } else {
-        vec![
-            ("bagnold", |v| v.bagnold(&[10])),
-            ("paper_film", |v| v.paper_film(&[10], false)),
-            ("dam_break", Validator::dam_break),
-            ("stream_on_wall", Validator::stream_on_wall),
-        ]
+/// The set `options` chooses: `stress`, `full` or `quick`.
+fn set_name(options: &ValidateOptions) -> &'static str {
+    match (options.stress, options.full) {
+        (true, _) => "stress",
+        (false, true) => "full",
+        (false, false) => "quick",
+    }
+}
+
+/// Every case of the set named `set`, in the report's order. The quick set runs the strip
+/// cases at their coarsest resolution only.
+fn cases(set: &str) -> Vec<(&'static str, CaseFn)> {
+    let case = |name,
+                f: fn(&mut Validator) -> Result<(), ValidateError>|
+     -> (&'static str, CaseFn) { (name, Box::new(f)) };
+    match set {
+        "stress" => STRESS_CASES
+            .iter()
+            .map(|c| {
+                (
+                    c.name,
+                    Box::new(move |v: &mut Validator| v.stress(c)) as CaseFn,
+                )
+            })
+            .collect(),
+        "full" => vec![
+            case("bagnold", |v| v.bagnold(&[10, 20, 40])),
+            case("paper_film", |v| v.paper_film(&[10, 20, 40], true)),
+            case("dam_break", Validator::dam_break),
+            case("stream_on_wall", Validator::stream_on_wall),
+            case("flume_slopes", Validator::flume_slopes),
+            case("flume_weirs", Validator::flume_weirs),
+            case("flume_options", Validator::flume_options),
+        ],
+        _ => vec![
+            case("bagnold", |v| v.bagnold(&[10])),
+            case("paper_film", |v| v.paper_film(&[10], false)),
+            case("dam_break", Validator::dam_break),
+            case("stream_on_wall", Validator::stream_on_wall),
+        ],
     }
 }
 
 /// The cases of the set that `options.cases` names (all of them if it names none); a name
 /// the set lacks is an error before anything runs.
 fn selected(options: &ValidateOptions) -> Result<Vec<(&'static str, CaseFn)>, ValidateError> {
-    let full = options.full;
-    let mut cases = cases(full);
+    let set = set_name(options);
+    let mut cases = cases(set);
     if !options.cases.is_empty() {
         let known: Vec<&str> = cases.iter().map(|(name, _)| *name).collect();
         if let Some(bad) = options.cases.iter().find(|c| !known.contains(&c.as_str())) {
             return Err(ValidateError::UnknownCase {
                 case: bad.clone(),
-                set: if full { "full" } else { "quick" },
+                set,
                 known: known.join(", "),
             });
         }
@@ -257,4 +290,6 @@ struct Validator {
     checks: Vec<Check>,
     /// Every plot so far: (file stem under `plots/`, caption).
     figures: Vec<(String, String)>,
+    /// The stress suite's rows so far.
+    stress_rows: Vec<StressRow>,
 }

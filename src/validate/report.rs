@@ -92,6 +92,9 @@ impl Validator {
             );
         }
         md.push('\n');
+        if !self.stress_rows.is_empty() {
+            let _ = writeln!(md, "## Stress suite\n\n{}", self.stress_table());
+        }
         for (stem, caption) in &self.figures {
             let _ = writeln!(md, "![{caption}](plots/{stem}.png)\n");
         }
