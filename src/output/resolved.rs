@@ -14,7 +14,7 @@ pub fn write(path: &Path, scenario: &Scenario, source: &Path) -> Result<String, 
     Ok(sha256_hex(text.as_bytes()))
 }
 
-/// The text [`write`] writes.
+/// The text [`write()`] writes.
 pub fn text(scenario: &Scenario, source: &Path) -> Result<String, std::io::Error> {
     let body =
         toml::to_string_pretty(scenario).map_err(|e| std::io::Error::other(e.to_string()))?;
