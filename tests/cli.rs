@@ -125,7 +125,17 @@ fn tiny_run_writes_every_output_with_its_definitions() {
     let mass = columns.iter().position(|c| *c == "mass_kg_per_m").unwrap();
     assert!(rows.iter().all(|r| r[mass] == rows[0][mass]));
     let env = std::fs::read_to_string(run.join("envelopes.csv")).unwrap();
-    assert!(env.contains("# max_speed_m_s:") && env.contains("\ns_m,max_speed_m_s,max_depth_m\n"));
+    let header = env.lines().find(|l| !l.starts_with('#')).unwrap();
+    assert_eq!(
+        header,
+        "s_m,z_m,max_pressure_kpa,max_mean_speed_m_s,max_speed_m_s,max_depth_m"
+    );
+    for c in header.split(',') {
+        assert!(
+            env.contains(&format!("# {c}: ")),
+            "column {c} has no definition"
+        );
+    }
     // structures.csv: the weir, defined, one row per interval; summarised.
     let loads = std::fs::read_to_string(run.join("structures.csv")).unwrap();
     assert!(loads.contains("# w1 is `structure 1`"));

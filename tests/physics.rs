@@ -413,6 +413,9 @@ fn depth_envelope_of_a_column_at_rest_is_its_height() {
     let csv = std::fs::read_to_string(dir.path().join("envelopes.csv")).unwrap();
     assert!(csv.contains("# max_depth_m: largest flow depth normal to the bed"));
     let rows = common::data_rows(&csv);
+    let header = csv.lines().find(|l| l.starts_with("s_m,")).unwrap();
+    let column = |name: &str| header.split(',').position(|c| c == name).unwrap();
+    let (speed, depth) = (column("max_speed_m_s"), column("max_depth_m"));
     // Inside the box (bins one support wide, away from the walls' bins) the column is 0.1 m
     // deep: 20 layers of 5 mm, the top centre 2.5 mm below the surface. At rest it moves by
     // less than a millimetre.
@@ -420,8 +423,13 @@ fn depth_envelope_of_a_column_at_rest_is_its_height() {
     // 0.16 m of bins 2h = 12 mm wide: 13 bins (an empty file must not pass).
     assert!(inside.len() >= 12, "{} bins inside the box", inside.len());
     for r in inside {
-        assert!((r[2] - 0.1).abs() < 1e-3, "depth {} at s = {}", r[2], r[0]);
-        assert!(r[1] < 0.01, "speed {} at s = {}", r[1], r[0]);
+        assert!(
+            (r[depth] - 0.1).abs() < 1e-3,
+            "depth {} at s = {}",
+            r[depth],
+            r[0]
+        );
+        assert!(r[speed] < 0.01, "speed {} at s = {}", r[speed], r[0]);
     }
 }
 

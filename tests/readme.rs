@@ -92,7 +92,10 @@ fn every_key() -> Vec<String> {
             "rheology = { kind = \"mohr_coulomb\" }",
             "rheology = { kind = \"newtonian\" }",
         )
-        .replace("points = [[0.0, 1.0], [2.0, 0.0]]", "csv = \"p.csv\"")
+        .replace(
+            "points = [[0.0, 1.0], [2.0, 0.0]]",
+            "csv = \"p.csv\"\nepsg = 31287",
+        )
         .replace("mass_rate = 7.0", "total_mass_rate = 0.35\nwidth = 0.05"),
         full.replace(
             "rheology = { kind = \"mohr_coulomb\" }",

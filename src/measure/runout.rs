@@ -43,6 +43,52 @@ pub struct Runout {
     /// Travel angle α (degrees): tan α = Δz/Δs from the top of the release to the runout.
     #[serde(deserialize_with = "crate::math::real_from_json")]
     pub travel_angle_deg: Real,
+    /// The runout at each pressure threshold (`output.pressure_thresholds_kpa`): how far the
+    /// flow was still hitting with at least that pressure.
+    #[serde(default)]
+    pub pressure_runouts: Vec<PressureRunout>,
+}
+
+/// The runout at one pressure threshold: the largest chainage where the pressure envelope
+/// ρ ū² (of the depth-averaged speed ū; see [`super::envelope::Envelopes`]) reaches it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PressureRunout {
+    /// The threshold (kPa).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
+    pub threshold_kpa: Real,
+    /// Largest bin centre chainage where the envelope reaches it (m); NaN (`null`) where it is
+    /// reached nowhere.
+    #[serde(deserialize_with = "crate::math::real_from_json")]
+    pub runout_s_m: Real,
+    /// Ground elevation there (m).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
+    pub runout_z_m: Real,
+    /// Travel angle from the top of the release to it (degrees).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
+    pub travel_angle_deg: Real,
+}
+
+impl PressureRunout {
+    /// The runout at `threshold_kpa` of `envelopes`, on `profile`, from the release top (s, z).
+    pub fn of(
+        envelopes: &super::envelope::Envelopes,
+        threshold_kpa: Real,
+        profile: &Profile,
+        release_top: (Real, Real),
+    ) -> Self {
+        let s = envelopes
+            .pressure_reach(threshold_kpa * 1e3)
+            .unwrap_or(Real::NAN);
+        let z = profile.z_at(s).unwrap_or(Real::NAN);
+        let (s0, z0) = release_top;
+        Self {
+            threshold_kpa,
+            runout_s_m: s,
+            runout_z_m: z,
+            travel_angle_deg: ((z0 - z) / (s - s0)).atan().to_degrees(),
+        }
+    }
 }
 
 impl RunoutTracker {
@@ -80,6 +126,7 @@ impl RunoutTracker {
             release_top_s_m: s0,
             release_top_z_m: z0,
             travel_angle_deg: ((z0 - z) / (self.runout - s0)).atan().to_degrees(),
+            pressure_runouts: Vec::new(),
         }
     }
 }

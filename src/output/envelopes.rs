@@ -1,4 +1,6 @@
-//! `envelopes.csv`: largest speed and flow depth along the path over the run.
+//! `envelopes.csv`: the largest pressure, speeds and flow depth along the path over the run,
+//! with each bin's place on the map when the terrain has map coordinates: the along-path
+//! table of hazard analysis (s, x, y, z, pressure, speed, depth).
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -6,15 +8,51 @@ use std::path::Path;
 use super::OutputError;
 use crate::measure::envelope::Envelopes;
 use crate::measure::flow::MATERIAL_NEIGHBOURS;
+use crate::terrain::map::MapPath;
+use crate::terrain::profile::Profile;
 
-/// Writes one row per chainage bin.
-pub fn write(path: &Path, e: &Envelopes) -> Result<(), OutputError> {
+/// The file's name in the run directory.
+pub const FILE: &str = "envelopes.csv";
+
+/// Writes one row per chainage bin of `e` on `profile`; the `x_m` and `y_m` columns when
+/// `map` places the path on the map.
+pub fn write(
+    path: &Path,
+    e: &Envelopes,
+    profile: &Profile,
+    map: Option<&MapPath>,
+) -> Result<(), OutputError> {
     let mut s = String::new();
     let _ = writeln!(
         s,
         "# talus envelopes over the whole run, at every output time, of material particles (at least {MATERIAL_NEIGHBOURS} neighbours within 2h)"
     );
-    let _ = writeln!(s, "# s_m: centre of a chainage bin {} m wide (m)", e.ds);
+    let _ = writeln!(
+        s,
+        "# s_m: centre of a chainage bin {} m wide (of its part on the profile, for the last) (m)",
+        e.ds
+    );
+    if let Some(m) = map {
+        let crs = m.epsg.map_or(
+            "a reference system the terrain files do not name".into(),
+            |c| format!("EPSG:{c}"),
+        );
+        let _ = writeln!(
+            s,
+            "# x_m: map x (easting) of the bin centre on the flow path, in {crs} (m)"
+        );
+        let _ = writeln!(s, "# y_m: map y (northing) of the bin centre, likewise (m)");
+    }
+    let _ = writeln!(s, "# z_m: ground elevation of the profile there (m)");
+    let _ = writeln!(
+        s,
+        "# max_pressure_kpa: largest impact pressure rho*u_mean^2 seen in the bin (kPa), rho = {} kg/m^3 (material.density) and u_mean the depth-averaged speed at the same instant; 0 where no material passed",
+        e.density
+    );
+    let _ = writeln!(
+        s,
+        "# max_mean_speed_m_s: largest depth-averaged speed seen in the bin: |sum m_i u_i| / sum m_i over its material particles at one instant (m/s); 0 where no material passed"
+    );
     let _ = writeln!(
         s,
         "# max_speed_m_s: largest particle speed seen in the bin (m/s); 0 where no material passed"
@@ -23,9 +61,28 @@ pub fn write(path: &Path, e: &Envelopes) -> Result<(), OutputError> {
         s,
         "# max_depth_m: largest flow depth normal to the bed seen in the bin: height of a particle centre above the bed, normal to it, plus half a particle spacing (m); 0 where no material passed"
     );
-    s.push_str("s_m,max_speed_m_s,max_depth_m\n");
+    let map_columns = if map.is_some() { "x_m,y_m," } else { "" };
+    let _ = writeln!(
+        s,
+        "s_m,{map_columns}z_m,max_pressure_kpa,max_mean_speed_m_s,max_speed_m_s,max_depth_m"
+    );
     for k in 0..e.max_speed.len() {
-        let _ = writeln!(s, "{},{},{}", e.s(k), e.max_speed[k], e.max_depth[k]);
+        let at = e.s(k);
+        let _ = write!(s, "{at},");
+        if let Some(m) = map {
+            // Every bin centre lies on the profile, and the map path spans the profile.
+            let (x, y) = m.at(at).unwrap_or((f64::NAN, f64::NAN));
+            let _ = write!(s, "{x},{y},");
+        }
+        let z = profile.z_at(at).unwrap_or(f64::NAN);
+        let _ = writeln!(
+            s,
+            "{z},{},{},{},{}",
+            e.max_pressure[k] / 1e3,
+            e.max_mean_speed[k],
+            e.max_speed[k],
+            e.max_depth[k]
+        );
     }
     super::atomic::write(path, s)
 }

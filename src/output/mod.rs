@@ -11,6 +11,7 @@
 //! - [`vtk`] writes particle snapshots `snapshots/particles_NNNNN.vtp` and the `particles.pvd`
 //!   collection that ParaView opens.
 //! - [`envelopes`] writes `envelopes.csv`.
+//! - [`along_path`] writes `along_path.geojson`, the run on the map.
 //! - [`profile`] writes `talus profile`'s CSV and SVG.
 //! - [`table`] writes a CSV table row by row, as the four tables above it use.
 //! - [`report`] draws the plots (SVG and PNG) and writes `report.html` from a run directory.
@@ -19,6 +20,7 @@
 //!   complete): every file above that is written in one go goes through it; the tables that
 //!   grow with the run are written row by row instead (`FlushedFile`).
 
+pub mod along_path;
 pub mod atomic;
 pub mod dead_zones;
 pub mod envelopes;

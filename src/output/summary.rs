@@ -66,6 +66,44 @@ pub struct Summary {
     pub derived: DerivedNumerics,
     /// Machine-dependent figures of the run.
     pub run: RunInfo,
+    /// Where the results lie on the map, when the terrain has map coordinates (a DEM and a
+    /// path, or a profile CSV with x_m and y_m columns).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub map: Option<MapPoints>,
+}
+
+/// The run's points in the map coordinates of the DEM and path: `summary.json`'s `map`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapPoints {
+    /// EPSG code of the coordinates' reference system, when the files or `terrain.epsg` name
+    /// one.
+    pub epsg: Option<u32>,
+    /// The points: the runout, the release top, each pressure runout reached and each
+    /// structure's face.
+    pub points: Vec<MapPoint>,
+}
+
+/// A point of the run on the map.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapPoint {
+    /// What it is: `runout`, `release_top`, `pressure_runout` or `structure`.
+    pub kind: String,
+    /// Its name: the structure's, or the threshold of a pressure runout (`1 kPa`).
+    pub name: String,
+    /// Chainage (m).
+    #[serde(deserialize_with = "real")]
+    pub s_m: Real,
+    /// Map x (easting), in the map's units (m).
+    #[serde(deserialize_with = "real")]
+    pub x_m: Real,
+    /// Map y (northing) (m).
+    #[serde(deserialize_with = "real")]
+    pub y_m: Real,
+    /// Ground elevation of the profile there (m).
+    #[serde(deserialize_with = "real")]
+    pub z_m: Real,
 }
 
 /// How a run ended: `summary.json`'s `status`. Every status has a complete run directory
@@ -387,6 +425,12 @@ pub(crate) mod tests {
                 release_top_s_m: 0.1,
                 release_top_z_m: 1.0,
                 travel_angle_deg: Real::NAN,
+                pressure_runouts: vec![crate::measure::runout::PressureRunout {
+                    threshold_kpa: 30.0,
+                    runout_s_m: Real::NAN,
+                    runout_z_m: Real::NAN,
+                    travel_angle_deg: Real::NAN,
+                }],
             },
             max_speed_m_s: 1.25,
             max_speed_time_s: 0.5,
@@ -456,6 +500,17 @@ pub(crate) mod tests {
                 peak_solver_bytes: 65536,
                 bytes_per_particle: 655.36,
             },
+            map: Some(MapPoints {
+                epsg: Some(31287),
+                points: vec![MapPoint {
+                    kind: "runout".into(),
+                    name: "runout".into(),
+                    s_m: 1.5,
+                    x_m: 255_000.25,
+                    y_m: 381_000.5,
+                    z_m: 1200.0,
+                }],
+            }),
         }
     }
 
@@ -476,6 +531,7 @@ pub(crate) mod tests {
         bare.derived.dem_profile = None;
         bare.derived.inflow = None;
         bare.derived.terrain_cut = None;
+        bare.map = None;
         for summary in [sample(), bare] {
             let text = written(&summary);
             let read = Summary::from_json(&text).unwrap();
@@ -484,6 +540,7 @@ pub(crate) mod tests {
             assert_eq!(read.error, summary.error);
             assert_eq!(read.structures.len(), summary.structures.len());
             assert_eq!(read.derived.inflow, summary.derived.inflow);
+            assert_eq!(read.map, summary.map);
         }
         // NaN and ±∞ are written as null and read as NaN.
         let read = Summary::from_json(&written(&sample())).unwrap();

@@ -26,7 +26,7 @@ pub const FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8] = b"talus checkpoint\n";
 
 /// The layout of what follows; a file of another is refused.
-const FORMAT: u32 = 1;
+const FORMAT: u32 = 2;
 
 /// Why a checkpoint cannot be read or used.
 #[derive(Debug, thiserror::Error)]

@@ -13,9 +13,11 @@ use super::RunError;
 use crate::measure::envelope::Envelopes;
 use crate::output::summary::Summary;
 use crate::output::vtk::SnapshotWriter;
-use crate::output::{OutputError, atomic, envelopes, resolved};
+use crate::output::{OutputError, along_path, atomic, envelopes, resolved};
 use crate::scenario::Scenario;
 use crate::sph::Solver;
+use crate::terrain::map::MapPath;
+use crate::terrain::profile::Profile;
 
 /// Every file a run and its report write into the run directory, relative to it (`/`
 /// between folder and name); `*` stands for any part of one name. The writers name these files
@@ -30,6 +32,7 @@ const WRITTEN: &[&str] = &[
     "dead_zones.csv",
     "velocity_profiles.csv",
     "envelopes.csv",
+    "along_path.geojson",
     "summary.json",
     "particles.pvd",
     "checkpoint.bin",
@@ -106,7 +109,12 @@ impl RunDirectory {
         let dir = Self::with_snapshots(path, scenario, scenario_sha256, pending, || {
             SnapshotWriter::continued(path, snapshots)
         })?;
-        for end in ["envelopes.csv", "summary.json", "report.html"] {
+        for end in [
+            envelopes::FILE,
+            along_path::FILE,
+            "summary.json",
+            "report.html",
+        ] {
             dir.remove(end)?;
         }
         Ok(dir)
@@ -194,9 +202,25 @@ impl RunDirectory {
         Ok(())
     }
 
-    /// At the end: `envelopes.csv`, then `summary.json`.
-    pub fn write_end(&self, envelopes: &Envelopes, summary: &Summary) -> Result<(), OutputError> {
-        envelopes::write(&self.path.join("envelopes.csv"), envelopes)?;
+    /// At the end: `envelopes.csv` on `profile`, `along_path.geojson` when `map` places the
+    /// path on the map, then `summary.json`.
+    pub fn write_end(
+        &self,
+        envelopes: &Envelopes,
+        profile: &Profile,
+        map: Option<&MapPath>,
+        summary: &Summary,
+    ) -> Result<(), OutputError> {
+        envelopes::write(&self.path.join(envelopes::FILE), envelopes, profile, map)?;
+        if let (Some(map), Some(points)) = (map, &summary.map) {
+            along_path::write(
+                &self.path.join(along_path::FILE),
+                envelopes,
+                profile,
+                map,
+                points,
+            )?;
+        }
         summary.write(&self.path.join("summary.json"))
     }
 }
@@ -309,9 +333,6 @@ mod tests {
     use crate::run::{RunError, RunOptions, run_scene};
     use crate::scenario::{Scenario, Scene};
 
-    /// A scene that writes every kind of file (its header says which).
-    const EVERY_OUTPUT: &str = include_str!("../../tests/scenes/every_output.toml");
-
     /// Every file under `dir`, relative to it with `/` between folders and name.
     fn files(dir: &Path) -> Vec<String> {
         let mut out = Vec::new();
@@ -337,9 +358,9 @@ mod tests {
     #[test]
     fn every_file_a_run_writes_is_on_the_list_and_force_removes_them_all() {
         let dir = tempfile::tempdir().unwrap();
-        let source = Path::new("every_output.toml");
-        let scenario = Scenario::parse(EVERY_OUTPUT, source).unwrap();
-        let scene = Scene::build(scenario, source).unwrap();
+        let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/every_output.toml");
+        let scenario = Scenario::load(&source).unwrap();
+        let scene = Scene::build(scenario, &source).unwrap();
         // Stopped halfway, as by Ctrl-C, so that it leaves its checkpoint too (a run that
         // completes removes it); every other file is written at any stop.
         let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));

@@ -249,6 +249,7 @@ fn run_in_pool(
         mut solver,
         derived,
         release_top,
+        map,
     } = scene;
     let began = Instant::now();
     let (mut dir, mut observers, mut tally, within_interval, every) = match start {
@@ -364,13 +365,19 @@ fn run_in_pool(
         solver: &solver,
         derived,
         release_top,
+        map: map.as_ref(),
         stop_reason,
         failure: failure.as_ref(),
         initial_mass: tally.initial_mass,
         observers: &observers,
         run: run_info(wall_time, threads, &tally),
     });
-    dir.write_end(&observers.envelopes, &summary)?;
+    dir.write_end(
+        &observers.envelopes,
+        solver.walls().profile(),
+        map.as_ref(),
+        &summary,
+    )?;
     if status == Status::Completed {
         // The run is whole: a checkpoint of it would only run its end again.
         dir.remove(checkpoint::FILE)?;

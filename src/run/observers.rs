@@ -76,7 +76,11 @@ impl Observers {
                 records: Vec::new(),
                 tracker: RunoutTracker::new(),
                 // Bins of one kernel support along s.
-                envelopes: Envelopes::new(solver, 2.0 * solver.numerics().h()),
+                envelopes: Envelopes::new(
+                    solver,
+                    2.0 * solver.numerics().h(),
+                    scenario.material.density,
+                ),
                 structures: StructureObservers::new(
                     solver,
                     scenario,

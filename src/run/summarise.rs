@@ -6,10 +6,14 @@ use super::observers::Observers;
 use super::stop::StopReason;
 use crate::math::Real;
 use crate::measure::cut::{CutInfluence, CutRun, cut_influence};
-use crate::output::summary::{Guards, MassBalance, ParticleCounts, RunInfo, Summary};
+use crate::measure::runout::{PressureRunout, Runout};
+use crate::output::summary::{
+    Guards, MapPoint, MapPoints, MassBalance, ParticleCounts, RunInfo, Summary,
+};
 use crate::scenario::Scenario;
 use crate::scenario::scene::DerivedNumerics;
 use crate::sph::{Solver, SolverError};
+use crate::terrain::map::MapPath;
 
 /// A finished (or stopped) run, as the summary reads it.
 pub(super) struct Ending<'a> {
@@ -21,6 +25,8 @@ pub(super) struct Ending<'a> {
     pub derived: DerivedNumerics,
     /// Highest point of the release (s, z) (m).
     pub release_top: (Real, Real),
+    /// The path in map coordinates, when the terrain has them.
+    pub map: Option<&'a MapPath>,
     pub stop_reason: StopReason,
     pub failure: Option<&'a SolverError>,
     /// Released mass (kg/m).
@@ -48,7 +54,7 @@ pub(super) fn summary(end: Ending) -> Summary {
         end_time_s: solver.time(),
         particles: particle_counts(solver),
         mass_balance: mass_balance(solver, end.initial_mass),
-        runout: tracker.result(solver.walls().profile(), end.release_top),
+        runout: runout(&end),
         max_speed_m_s: tracker.max_speed,
         max_speed_time_s: tracker.max_speed_time,
         structures: end.observers.structures.summaries(),
@@ -61,8 +67,68 @@ pub(super) fn summary(end: Ending) -> Summary {
                 .filter(|nu| nu.is_finite())
                 .map(|nu| nu * scenario.material.density),
         },
+        map: end.map.map(|m| map_points(&end, m)),
         derived: end.derived,
         run: end.run,
+    }
+}
+
+/// The runout, with the pressure runout at each of `output.pressure_thresholds_kpa`.
+fn runout(end: &Ending) -> Runout {
+    let profile = end.solver.walls().profile();
+    let envelopes = &end.observers.envelopes;
+    let mut runout = end.observers.tracker.result(profile, end.release_top);
+    runout.pressure_runouts = end
+        .scenario
+        .output
+        .pressure_thresholds_kpa
+        .iter()
+        .map(|&p| PressureRunout::of(envelopes, p, profile, end.release_top))
+        .collect();
+    runout
+}
+
+/// The run's points on the map: the runout, the release top, each pressure runout reached and
+/// each structure's face; a point whose chainage is off the map (no runout in a run that ended
+/// at once) is left out.
+fn map_points(end: &Ending, map: &MapPath) -> MapPoints {
+    let profile = end.solver.walls().profile();
+    let runout = runout(end);
+    let mut named: Vec<(&str, String, Real)> = vec![
+        ("runout", "runout".into(), runout.runout_s_m),
+        ("release_top", "release top".into(), end.release_top.0),
+    ];
+    for p in &runout.pressure_runouts {
+        named.push((
+            "pressure_runout",
+            format!("{} kPa", p.threshold_kpa),
+            p.runout_s_m,
+        ));
+    }
+    for (k, st) in end.scenario.structures.iter().enumerate() {
+        let name = st
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("structure {}", k + 1));
+        named.push(("structure", name, st.s));
+    }
+    let points = named
+        .into_iter()
+        .filter_map(|(kind, name, s)| {
+            let (x, y) = map.at(s)?;
+            Some(MapPoint {
+                kind: kind.into(),
+                name,
+                s_m: s,
+                x_m: x,
+                y_m: y,
+                z_m: profile.z_at(s).unwrap_or(Real::NAN),
+            })
+        })
+        .collect();
+    MapPoints {
+        epsg: map.epsg,
+        points,
     }
 }
 

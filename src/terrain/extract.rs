@@ -30,6 +30,10 @@ pub struct Extracted {
     pub reversed: bool,
     /// Spacing used (m).
     pub spacing: Real,
+    /// The path's vertices (x, y) in map coordinates, oriented downhill as the samples are.
+    pub vertices: Vec<(Real, Real)>,
+    /// EPSG code of the DEM's (or else the path's) reference system, when either names one.
+    pub epsg: Option<u32>,
 }
 
 impl Extracted {
@@ -136,6 +140,8 @@ pub fn extract(
         samples,
         reversed,
         spacing,
+        vertices: line.0.iter().map(|c| (c.x, c.y)).collect(),
+        epsg: grid.epsg.or(path.epsg),
     })
 }
 

@@ -17,6 +17,7 @@ pub mod extract;
 pub mod gdal;
 pub mod geotiff;
 pub mod grid;
+pub mod map;
 pub mod path;
 pub mod profile;
 pub mod release_area;

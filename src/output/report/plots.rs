@@ -276,14 +276,23 @@ fn profile_plot(profiles: &Table) -> Plot {
 }
 
 /// The largest speed and flow depth along the path.
-fn envelope_plots(env: &Table) -> [Plot; 2] {
+fn envelope_plots(env: &Table) -> Vec<Plot> {
     let mut v = Chart::new(
         "Largest speed along the path",
         "chainage s (m)",
         "largest speed (m/s)",
     );
-    v.series
-        .push(Series::line("max speed", env.pairs("s_m", "max_speed_m_s")));
+    v.series.push(Series::line(
+        "largest particle speed",
+        env.pairs("s_m", "max_speed_m_s"),
+    ));
+    let mean = env.pairs("s_m", "max_mean_speed_m_s");
+    // A run directory written before the depth-averaged speed was measured has no column.
+    if !mean.is_empty() {
+        v.series
+            .push(Series::dashed("largest depth-averaged speed", mean));
+    }
+    let pressure = env.pairs("s_m", "max_pressure_kpa");
     let mut d = Chart::new(
         "Largest flow depth along the path",
         "chainage s (m)",
@@ -291,10 +300,24 @@ fn envelope_plots(env: &Table) -> [Plot; 2] {
     );
     d.series
         .push(Series::line("max depth", env.pairs("s_m", "max_depth_m")));
-    [
+    let mut plots = vec![
         Plot::new("envelope_speed", "Envelope of the largest speed", v),
         Plot::new("envelope_depth", "Envelope of the largest flow depth", d),
-    ]
+    ];
+    if !pressure.is_empty() {
+        let mut p = Chart::new(
+            "Largest impact pressure along the path",
+            "chainage s (m)",
+            "largest ρ ū² (kPa)",
+        );
+        p.series.push(Series::line("ρ ū²", pressure));
+        plots.push(Plot::new(
+            "envelope_pressure",
+            "Envelope of the impact pressure ρ ū² (ū the depth-averaged speed, ρ the material's density)",
+            p,
+        ));
+    }
+    plots
 }
 
 /// Owner names of `structures.csv`, from its `# wN is `name`` lines.

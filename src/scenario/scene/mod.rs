@@ -16,6 +16,7 @@ use crate::sph::eos::LinearEos;
 use crate::sph::solver::Solver;
 use crate::sph::timestep::TimeStepLimits;
 use crate::terrain::TerrainError;
+use crate::terrain::map::MapPath;
 use crate::terrain::profile::Profile;
 use crate::terrain::walls::Walls;
 use walls::Footprint;
@@ -86,6 +87,9 @@ pub struct Scene {
     pub derived: DerivedNumerics,
     /// Highest point of the release (s, z) (m): the origin of the travel angle.
     pub release_top: (Real, Real),
+    /// The path in map coordinates, when the terrain has them: results along s go back to
+    /// the map through it.
+    pub map: Option<MapPath>,
 }
 
 impl Scene {
@@ -171,6 +175,7 @@ impl Scene {
             solver,
             derived,
             release_top,
+            map: terrain.map,
         })
     }
 }

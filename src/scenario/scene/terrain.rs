@@ -10,6 +10,7 @@ use crate::math::Real;
 use crate::scenario::ScenarioError;
 use crate::scenario::schema::{Release, Scenario, TerrainConfig};
 use crate::terrain::extract::Sample;
+use crate::terrain::map::MapPath;
 use crate::terrain::profile::Profile;
 
 /// The part of the profile kept by `terrain.keep`.
@@ -69,6 +70,9 @@ pub(super) struct Terrain {
     pub(super) dem_profile: Option<DemProfile>,
     /// The cut, when `terrain.keep` keeps only part of the profile.
     pub(super) cut: Option<TerrainCut>,
+    /// The path in map coordinates, when the profile has them (a DEM and a path, or a
+    /// profile CSV with map columns), over the whole profile's chainage.
+    pub(super) map: Option<MapPath>,
 }
 
 impl Terrain {
@@ -83,21 +87,34 @@ impl Terrain {
         };
         let mut dem_profile = None;
         let mut path_samples: Vec<Sample> = Vec::new();
+        let mut map = None;
         let profile = if let Some((x0, length, z)) = period {
             periodic_strip(&scenario.numerics, x0, length, z, src)?
         } else if let Some(points) = &t.points {
             let pts: Vec<(Real, Real)> = points.iter().map(|p| (p[0], p[1])).collect();
             Profile::new(&pts, "terrain.points").map_err(|e| src.terrain(e))?
         } else if let Some(csv) = &t.csv {
-            Profile::from_csv(csv).map_err(|e| src.terrain(e))?
+            let profile = Profile::from_csv(csv).map_err(|e| src.terrain(e))?;
+            // Read again for its map columns: the file parsed as a profile, so it reads.
+            let text = std::fs::read_to_string(csv).map_err(|cause| {
+                src.terrain(crate::terrain::TerrainError::Io {
+                    path: csv.clone(),
+                    cause,
+                })
+            })?;
+            map = MapPath::from_profile_csv(&text, &csv.display().to_string())
+                .map_err(|e| src.terrain(e))?;
+            profile
         } else if let (Some(dem), Some(path)) = (&t.dem, &t.path) {
-            let (profile, dem, samples) = from_dem(dem, path, t, scenario.numerics.dx, src)?;
+            let (profile, dem, samples, line) = from_dem(dem, path, t, scenario.numerics.dx, src)?;
             dem_profile = Some(dem);
             path_samples = samples;
+            map = Some(line);
             profile
         } else {
             return Err(src.invalid("terrain: no profile given".into()));
         };
+        let map = map_crs(map, scenario.terrain.epsg, src)?;
         release_polygons(&mut scenario.releases, &path_samples, src)?;
         let (profile, cut) = keep(profile, scenario.terrain.keep, src)?;
         Ok(Self {
@@ -105,6 +122,7 @@ impl Terrain {
             period,
             dem_profile,
             cut,
+            map,
         })
     }
 
@@ -142,16 +160,41 @@ fn periodic_strip(
     .map_err(|e| src.terrain(e))
 }
 
+/// `terrain.epsg` = `given` applied to the map path: it names the reference system of files
+/// that name none, and must agree with one that does.
+fn map_crs(
+    map: Option<MapPath>,
+    given: Option<u32>,
+    src: Source,
+) -> Result<Option<MapPath>, ScenarioError> {
+    let Some(epsg) = given else { return Ok(map) };
+    let Some(mut map) = map else {
+        return Err(src.invalid(format!(
+            "terrain.epsg = {epsg}: the profile has no map coordinates (a profile CSV needs x_m and y_m columns)"
+        )));
+    };
+    match map.epsg {
+        Some(own) if own != epsg => Err(src.invalid(format!(
+            "terrain.epsg = {epsg} disagrees with the terrain files, which are in EPSG:{own}"
+        ))),
+        _ => {
+            map.epsg = Some(epsg);
+            Ok(Some(map))
+        }
+    }
+}
+
 /// The profile sampled from the DEM `dem` along the path `path` (with `terrain.spacing` and
-/// `terrain.simplify_tolerance` of `t`) and simplified, what the summary tells of it, and the
-/// path's samples, for the release polygons; a tenth of `dx` is the default tolerance.
+/// `terrain.simplify_tolerance` of `t`) and simplified, what the summary tells of it, the
+/// path's samples, for the release polygons, and the path in map coordinates; a tenth of `dx`
+/// is the default tolerance.
 fn from_dem(
     dem: &Path,
     path: &Path,
     t: &TerrainConfig,
     dx: Real,
     src: Source,
-) -> Result<(Profile, DemProfile, Vec<Sample>), ScenarioError> {
+) -> Result<(Profile, DemProfile, Vec<Sample>, MapPath), ScenarioError> {
     let terrain_err = |e| src.terrain(e);
     let grid = crate::terrain::read_dem(dem).map_err(terrain_err)?;
     let line = crate::terrain::path::read(path).map_err(terrain_err)?;
@@ -169,7 +212,8 @@ fn from_dem(
         simplify_tolerance_m: tolerance,
         simplify_max_error_m: simple.max_elevation_error,
     };
-    Ok((simple.profile, dem_profile, ex.samples))
+    let line = MapPath::along(&ex.vertices, ex.epsg);
+    Ok((simple.profile, dem_profile, ex.samples, line))
 }
 
 /// Each release given by a polygon gets the chainages where the path crosses it; a chainage

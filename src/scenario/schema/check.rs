@@ -43,6 +43,9 @@ impl Scenario {
         }
         check_end(&self.end)?;
         positive("output.interval", self.output.interval)?;
+        for (k, &p) in self.output.pressure_thresholds_kpa.iter().enumerate() {
+            positive(&format!("output.pressure_thresholds_kpa[{}]", k + 1), p)?;
+        }
         // The steady check compares output times a window apart; a window shorter than the
         // interval compares a row with itself's neighbour and can declare steady flow at once.
         if let Some(w) = self.end.steady_window
@@ -130,6 +133,9 @@ fn check_terrain(t: &TerrainConfig) -> Result<(), String> {
     }
     if t.dem.is_some() != t.path.is_some() {
         return Err("terrain: `dem` and `path` go together".into());
+    }
+    if t.epsg.is_some() && t.points.is_some() {
+        return Err("terrain.epsg: a profile given by `points` has no map coordinates to name the reference system of; give it with `dem` and `path`, or a profile CSV with x_m and y_m columns".into());
     }
     for (key, v) in [
         ("spacing", t.spacing),

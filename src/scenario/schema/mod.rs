@@ -115,6 +115,12 @@ pub struct TerrainConfig {
         deserialize_with = "pair"
     )]
     pub keep: Option<[Real; 2]>,
+    /// EPSG code of the map coordinates of the DEM and path (or of a profile CSV's `x_m`,
+    /// `y_m` columns), for the files that do not name one (an ESRI ASCII grid, a path CSV):
+    /// the along-path GeoJSON and the summary's map points carry it. Refused when a file names
+    /// another, or when the profile has no map coordinates. Default: the files' own, else none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub epsg: Option<u32>,
 }
 
 /// The material (`[material]`).
@@ -369,6 +375,12 @@ pub struct OutputConfig {
     /// Default 10.
     #[serde(default = "default_snapshot_every")]
     pub snapshot_every: u32,
+    /// Impact-pressure thresholds ρ ū² (kPa) at which the runout is also reported: the
+    /// largest chainage where the pressure envelope reaches each. The first is the pressure
+    /// runout of the report; 1 kPa is the threshold along-path analysis tools use, 3 and
+    /// 30 kPa the limits of avalanche hazard zoning. Default [1, 3, 30].
+    #[serde(default = "default_pressure_thresholds")]
+    pub pressure_thresholds_kpa: Vec<Real>,
 }
 
 fn default_interval() -> Real {
@@ -377,12 +389,16 @@ fn default_interval() -> Real {
 fn default_snapshot_every() -> u32 {
     10
 }
+fn default_pressure_thresholds() -> Vec<Real> {
+    vec![1.0, 3.0, 30.0]
+}
 
 impl Default for OutputConfig {
     fn default() -> Self {
         Self {
             interval: default_interval(),
             snapshot_every: default_snapshot_every(),
+            pressure_thresholds_kpa: default_pressure_thresholds(),
         }
     }
 }
