@@ -199,3 +199,36 @@ fn a_real_path_run_puts_its_runout_on_the_map_where_the_path_is() {
     let last = s_m.last().unwrap().as_f64().unwrap();
     assert!((last - runout.s_m).abs() < 1.5, "{last} vs {}", runout.s_m);
 }
+
+/// The avaAlr release polygon, its thickness from its `thickness` property: its area matches
+/// the figures the shared data's authors computed from the shapefile (planimetric 40 997.1 m²;
+/// inclined 52 614.6 m², their estimate over the same 5 m DEM), and the volume, mass and
+/// effective width follow from it and the slice's cross-section.
+#[test]
+fn a_release_polygon_gives_its_area_volume_mass_and_effective_width() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scene = prepare(&root.join("scenarios/avaAlr_real_path.toml")).unwrap();
+    let r = &scene.derived.releases[0];
+    assert_eq!(r.thickness_from, "the polygon's thickness property");
+    assert_eq!(r.thickness_m, 1.0);
+    assert_eq!(scene.scenario.releases[0].thickness, 1.0);
+    // The same polygon's shoelace area: rounding of the GeoJSON's coordinates only.
+    let planimetric = r.planimetric_area_m2.unwrap();
+    assert!((planimetric - 40_997.1).abs() < 0.5, "{planimetric}");
+    // Two discretisations of ∫ 1/cos θ dA over the same cells (cell-centre sampling here,
+    // theirs unstated): within 2 %, which a secant off by 1° of slope at 38° would exceed.
+    let inclined = r.inclined_area_m2.unwrap();
+    assert!((inclined / 52_614.6 - 1.0).abs() < 0.02, "{inclined}");
+    let volume = r.volume_m3.unwrap();
+    assert_eq!(volume, inclined * 1.0);
+    assert_eq!(r.mass_kg.unwrap(), 200.0 * volume);
+    // The slice: 1 m × the bed length of s = 8.4 to 378.2 m at about 38°, some 470 m².
+    assert!(
+        r.slice_area_m2 > 400.0 && r.slice_area_m2 < 520.0,
+        "{}",
+        r.slice_area_m2
+    );
+    assert_eq!(r.slice_mass_kg_per_m, 200.0 * r.slice_area_m2);
+    let w = r.effective_width_m.unwrap();
+    assert!((w * r.slice_area_m2 - volume).abs() < 1e-9 * volume);
+}

@@ -32,7 +32,7 @@ mod walls;
 
 pub use inflow::InflowDerived;
 pub use size::{BYTES_PER_PARTICLE, MAX_PROFILE_BINS};
-pub use terrain::{DemProfile, TerrainCut};
+pub use terrain::{DemProfile, ReleaseDerived, TerrainCut};
 pub use walls::{DOWNSTREAM_END_WALL, UPSTREAM_END_WALL};
 
 /// Derived numbers shown at the start of a run and kept in its summary.
@@ -62,6 +62,10 @@ pub struct DerivedNumerics {
     /// How the profile was made from a DEM and a path, when it was.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dem_profile: Option<DemProfile>,
+    /// Each release block: its cross-section and mass in the slice and, for a release
+    /// polygon, its areas, volume, mass and the effective width.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub releases: Vec<ReleaseDerived>,
     /// The inlet, when an inflow feeds the scene.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub inflow: Option<InflowDerived>,
@@ -165,6 +169,7 @@ impl Scene {
             wall_segments,
             estimated_steps: (scenario.end.time / limits.dt()).ceil() as u64,
             dem_profile: terrain.dem_profile,
+            releases: terrain.releases,
             inflow,
             terrain_cut: terrain.cut,
             warnings,

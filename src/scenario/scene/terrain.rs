@@ -12,6 +12,7 @@ use crate::scenario::schema::{Release, Scenario, TerrainConfig};
 use crate::terrain::extract::Sample;
 use crate::terrain::map::MapPath;
 use crate::terrain::profile::Profile;
+use crate::terrain::release_area::ReleasePolygon;
 
 /// The part of the profile kept by `terrain.keep`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -60,6 +61,48 @@ pub struct DemProfile {
     pub simplify_max_error_m: Real,
 }
 
+/// A release as built, with its area, volume and mass where a polygon gives them, and the
+/// effective width that turns the slice's mass per metre into the release's mass and back.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReleaseDerived {
+    /// The release (`release[1]`, …).
+    pub release: String,
+    /// Chainage range of the block (m).
+    pub s_m: [Real; 2],
+    /// Thickness normal to the bed (m).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
+    pub thickness_m: Real,
+    /// Where the thickness came from: `release.thickness` or `the polygon's thickness property`.
+    pub thickness_from: String,
+    /// Cross-section of the block in the slice, thickness × bed length between its chainages
+    /// (m², per metre of width).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
+    pub slice_area_m2: Real,
+    /// Its mass per metre of width, ρ × the cross-section (kg/m).
+    #[serde(deserialize_with = "crate::math::real_from_json")]
+    pub slice_mass_kg_per_m: Real,
+    /// For a polygon: its area on the map, projected on the horizontal (m²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planimetric_area_m2: Option<Real>,
+    /// For a polygon: its area on the DEM's slope, the planimetric area times the mean 1/cos θ
+    /// of the DEM cells inside (m²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inclined_area_m2: Option<Real>,
+    /// For a polygon: volume, the inclined area × the thickness normal to the slope (m³), as
+    /// com1DFA reckons a release's volume.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub volume_m3: Option<Real>,
+    /// For a polygon: mass, ρ × the volume (kg).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_kg: Option<Real>,
+    /// For a polygon: the effective width W = volume / slice cross-section (m): the slice's
+    /// loads and masses per metre times W give the release's whole, as if every metre of it
+    /// flowed as the slice does.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub effective_width_m: Option<Real>,
+}
+
 /// The terrain of a scene, with what the summary tells of how it was made.
 pub(super) struct Terrain {
     /// The profile, cut to `terrain.keep`.
@@ -73,6 +116,8 @@ pub(super) struct Terrain {
     /// The path in map coordinates, when the profile has them (a DEM and a path, or a
     /// profile CSV with map columns), over the whole profile's chainage.
     pub(super) map: Option<MapPath>,
+    /// Each release with its area, volume and mass.
+    pub(super) releases: Vec<ReleaseDerived>,
 }
 
 impl Terrain {
@@ -88,6 +133,7 @@ impl Terrain {
         let mut dem_profile = None;
         let mut path_samples: Vec<Sample> = Vec::new();
         let mut map = None;
+        let mut grid = None;
         let profile = if let Some((x0, length, z)) = period {
             periodic_strip(&scenario.numerics, x0, length, z, src)?
         } else if let Some(points) = &t.points {
@@ -106,16 +152,22 @@ impl Terrain {
                 .map_err(|e| src.terrain(e))?;
             profile
         } else if let (Some(dem), Some(path)) = (&t.dem, &t.path) {
-            let (profile, dem, samples, line) = from_dem(dem, path, t, scenario.numerics.dx, src)?;
-            dem_profile = Some(dem);
-            path_samples = samples;
-            map = Some(line);
-            profile
+            let made = from_dem(dem, path, t, scenario.numerics.dx, src)?;
+            dem_profile = Some(made.dem_profile);
+            path_samples = made.samples;
+            map = Some(made.line);
+            grid = Some(made.grid);
+            made.profile
         } else {
             return Err(src.invalid("terrain: no profile given".into()));
         };
         let map = map_crs(map, scenario.terrain.epsg, src)?;
-        release_polygons(&mut scenario.releases, &path_samples, src)?;
+        let polygons = release_polygons(&mut scenario.releases, &path_samples, src)?;
+        let releases = releases_derived(
+            scenario,
+            &profile,
+            grid.as_ref().map(|g| (g, polygons.as_slice())),
+        );
         let (profile, cut) = keep(profile, scenario.terrain.keep, src)?;
         Ok(Self {
             profile,
@@ -123,6 +175,7 @@ impl Terrain {
             dem_profile,
             cut,
             map,
+            releases,
         })
     }
 
@@ -194,7 +247,7 @@ fn from_dem(
     t: &TerrainConfig,
     dx: Real,
     src: Source,
-) -> Result<(Profile, DemProfile, Vec<Sample>, MapPath), ScenarioError> {
+) -> Result<FromDem, ScenarioError> {
     let terrain_err = |e| src.terrain(e);
     let grid = crate::terrain::read_dem(dem).map_err(terrain_err)?;
     let line = crate::terrain::path::read(path).map_err(terrain_err)?;
@@ -213,34 +266,113 @@ fn from_dem(
         simplify_max_error_m: simple.max_elevation_error,
     };
     let line = MapPath::along(&ex.vertices, ex.epsg);
-    Ok((simple.profile, dem_profile, ex.samples, line))
+    Ok(FromDem {
+        profile: simple.profile,
+        dem_profile,
+        samples: ex.samples,
+        line,
+        grid,
+    })
 }
 
-/// Each release given by a polygon gets the chainages where the path crosses it; a chainage
-/// also given by hand must agree within a sample spacing.
+/// A release's polygon, where it has one, with whether its thickness came from the polygon.
+type PolygonOfRelease = Option<(ReleasePolygon, bool)>;
+
+/// What a profile made from a DEM and a path brings.
+struct FromDem {
+    /// The simplified profile.
+    profile: Profile,
+    /// What the summary tells of how it was made.
+    dem_profile: DemProfile,
+    /// The path's samples, for the release polygons.
+    samples: Vec<Sample>,
+    /// The path in map coordinates.
+    line: MapPath,
+    /// The DEM, for the release polygons' inclined areas.
+    grid: crate::terrain::grid::Grid,
+}
+
+/// Each release given by a polygon gets the chainages where the path crosses it (a chainage
+/// also given by hand must agree within a sample spacing) and, when it gives none, the
+/// polygon's thickness. Returns each release's polygon, where it has one, with whether its
+/// thickness came from the polygon.
 fn release_polygons(
     releases: &mut [Release],
     path_samples: &[Sample],
     src: Source,
-) -> Result<(), ScenarioError> {
+) -> Result<Vec<PolygonOfRelease>, ScenarioError> {
+    let mut polygons = Vec::with_capacity(releases.len());
     for (k, r) in releases.iter_mut().enumerate() {
-        if let Some(file) = &r.polygon {
-            let (a, b) = crate::terrain::release_area::s_range(file, path_samples)
-                .map_err(|e| src.terrain(e))?;
-            let key = format!("release[{}]", k + 1);
-            let spacing = path_samples.get(1).map_or(0.0, |p| p.s - path_samples[0].s);
-            for (name, given, derived) in [("s_start", r.s_start, a), ("s_end", r.s_end, b)] {
-                if given.is_finite() && (given - derived).abs() > spacing {
-                    return Err(src.invalid(format!(
-                        "{key}.{name} = {given} m disagrees with the release polygon, which gives {derived} m"
-                    )));
-                }
-            }
-            r.s_start = a;
-            r.s_end = b;
+        let Some(file) = &r.polygon else {
+            polygons.push(None);
+            continue;
+        };
+        let polygon = ReleasePolygon::read(file).map_err(|e| src.terrain(e))?;
+        let (a, b) = polygon.s_range(path_samples).map_err(|e| src.terrain(e))?;
+        let key = format!("release[{}]", k + 1);
+        let from_polygon = r.thickness.is_nan();
+        if from_polygon {
+            r.thickness = polygon.thickness.ok_or_else(|| {
+                src.invalid(format!(
+                    "{key}.thickness: required, since the release polygon {} has no `thickness` property",
+                    file.display()
+                ))
+            })?;
         }
+        let spacing = path_samples.get(1).map_or(0.0, |p| p.s - path_samples[0].s);
+        for (name, given, derived) in [("s_start", r.s_start, a), ("s_end", r.s_end, b)] {
+            if given.is_finite() && (given - derived).abs() > spacing {
+                return Err(src.invalid(format!(
+                    "{key}.{name} = {given} m disagrees with the release polygon, which gives {derived} m"
+                )));
+            }
+        }
+        r.s_start = a;
+        r.s_end = b;
+        polygons.push(Some((polygon, from_polygon)));
     }
-    Ok(())
+    Ok(polygons)
+}
+
+/// Each release's cross-section and mass in the slice on `profile` and, with the DEM and the
+/// releases' polygons, its areas, volume, mass and effective width.
+fn releases_derived(
+    scenario: &Scenario,
+    profile: &Profile,
+    dem: Option<(&crate::terrain::grid::Grid, &[PolygonOfRelease])>,
+) -> Vec<ReleaseDerived> {
+    let rho = scenario.material.density;
+    scenario
+        .releases
+        .iter()
+        .enumerate()
+        .map(|(k, r)| {
+            let bed = profile.ground_length_to(r.s_end) - profile.ground_length_to(r.s_start);
+            let slice_area = r.thickness * bed;
+            let polygon = dem.and_then(|(grid, p)| Some((grid, p.get(k)?.as_ref()?)));
+            let planimetric = polygon.map(|(_, (p, _))| p.planimetric_area());
+            let inclined = polygon.and_then(|(grid, (p, _))| p.inclined_area(grid));
+            let volume = inclined.map(|a| a * r.thickness);
+            let from_polygon = polygon.is_some_and(|(_, (_, from))| *from);
+            ReleaseDerived {
+                release: format!("release[{}]", k + 1),
+                s_m: [r.s_start, r.s_end],
+                thickness_m: r.thickness,
+                thickness_from: if from_polygon {
+                    "the polygon's thickness property".into()
+                } else {
+                    "release.thickness".into()
+                },
+                slice_area_m2: slice_area,
+                slice_mass_kg_per_m: rho * slice_area,
+                planimetric_area_m2: planimetric,
+                inclined_area_m2: inclined,
+                volume_m3: volume,
+                mass_kg: volume.map(|v| rho * v),
+                effective_width_m: volume.map(|v| v / slice_area),
+            }
+        })
+        .collect()
 }
 
 /// The part of `profile` that `terrain.keep` = `keep` keeps, and the cut.

@@ -98,6 +98,10 @@ impl Scenario {
                     "{key}.polygon needs a terrain given by `dem` and `path`"
                 ));
             }
+            // Missing: the polygon's own `thickness` then, checked when it is read.
+            if r.thickness.is_nan() {
+                return Ok(());
+            }
             return positive(&format!("{key}.thickness"), r.thickness);
         }
         if r.s_start.is_nan() || r.s_end.is_nan() {

@@ -170,7 +170,9 @@ pub struct Release {
     /// the block spans the chainages where the path lies inside it. Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub polygon: Option<PathBuf>,
-    /// Thickness normal to the bed (m). Required.
+    /// Thickness normal to the bed (m). Required, unless the release `polygon` has a
+    /// `thickness` property (as AvaFrame's release files do), which it then takes.
+    #[serde(default = "nan", skip_serializing_if = "is_nan")]
     pub thickness: Real,
 }
 
