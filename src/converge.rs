@@ -16,22 +16,18 @@ use crate::output::plot::{Chart, Series};
 use crate::output::report::Table;
 use crate::output::summary::Summary;
 use crate::output::{OutputError, atomic};
-use crate::run::run_into_own_folder;
+use crate::run::{prepare_with, run_into_own_folder};
 use crate::scenario::schema::ReferenceConfig;
-use crate::scenario::{Scenario, Scene};
+use crate::scenario::{Override, Scenario, ScenarioError};
 
 /// Why a convergence study could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum ConvergeError {
-    /// The scenario file cannot be read or parsed.
-    #[error("{path}: {message}")]
-    Scenario {
-        /// The scenario file.
-        path: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
-    /// An option (`key=value`) cannot be applied to the scenario.
+    /// The scenario cannot be read, or an option does not fit it (the message names the
+    /// option).
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// An option is not `key=value` with a TOML value.
     #[error("option `{option}`: {message}")]
     Option {
         /// The option as given.
@@ -147,15 +143,16 @@ pub fn converge(
     // Read the earlier studies and apply every option first: a bad file or option stops the
     // study before any run.
     let earlier = read_earlier(before)?;
-    let (base, reference) = read_base(scenario_path)?;
-    let mut variants = vec![("as given".to_string(), base.clone())];
+    let reference = Scenario::load(scenario_path)?.reference;
+    let mut variants = vec![("as given".to_string(), Vec::new())];
     for label in options {
-        let mut value = base.clone();
-        apply_override(&mut value, label).map_err(|message| ConvergeError::Option {
-            option: label.clone(),
-            message,
-        })?;
-        variants.push((label.clone(), value));
+        let option =
+            Override::parse("--compare", label).map_err(|message| ConvergeError::Option {
+                option: label.clone(),
+                message,
+            })?;
+        Scenario::load_with(scenario_path, std::slice::from_ref(&option))?;
+        variants.push((label.clone(), vec![option]));
     }
     let mut spacings: Vec<Real> = spacings.to_vec();
     spacings.sort_by(|a, b| b.total_cmp(a));
@@ -163,20 +160,16 @@ pub fn converge(
     let mut levels = Vec::new();
     let mut methods = Vec::new();
     let mut chosen = Vec::new();
-    for (k, (label, mut value)) in variants.into_iter().enumerate() {
+    for (k, (label, option)) in variants.into_iter().enumerate() {
         let mut runs = Vec::new();
         for &dx in &spacings {
             progress(&label, dx);
-            set_key(&mut value, "numerics.dx", toml::Value::Float(dx)).map_err(|message| {
-                ConvergeError::Option {
-                    option: label.clone(),
-                    message,
-                }
-            })?;
+            let mut overrides = option.clone();
+            overrides.push(Override::new("--dx", "numerics.dx", toml::Value::Float(dx)));
             let run_dir = dir.join(format!("option{k}_dx{:.6}", dx));
             runs.push(run_one(
-                &value,
                 scenario_path,
+                &overrides,
                 &run_dir,
                 threads,
                 dx,
@@ -236,20 +229,6 @@ fn read_earlier(before: &[Before]) -> Result<Vec<(String, Table)>, ConvergeError
     Ok(earlier)
 }
 
-/// The scenario as a TOML value (to override keys in) and its reference results.
-fn read_base(path: &Path) -> Result<(toml::Value, Option<ReferenceConfig>), ConvergeError> {
-    let err = |message: String| ConvergeError::Scenario {
-        path: path.to_path_buf(),
-        message,
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
-    let base: toml::Value = toml::from_str(&text).map_err(|e| err(e.to_string()))?;
-    let reference = Scenario::load(path)
-        .map_err(|e| err(e.to_string()))?
-        .reference;
-    Ok((base, reference))
-}
-
 /// For each result with an error estimate, the coarsest spacing whose estimated relative
 /// error is within `tol`, in words.
 fn coarsest_within(label: &str, spacings: &[Real], errors: &[Vec<Real>], tol: Real) -> Vec<String> {
@@ -277,9 +256,10 @@ fn coarsest_within(label: &str, spacings: &[Real], errors: &[Vec<Real>], tol: Re
     chosen
 }
 
+/// One run of the study: the scenario with `overrides` set, into `dir`.
 fn run_one(
-    value: &toml::Value,
     source: &Path,
+    overrides: &[Override],
     dir: &Path,
     threads: usize,
     dx: Real,
@@ -290,11 +270,7 @@ fn run_one(
         option: option.to_string(),
         message,
     };
-    let text = toml::to_string(value).map_err(|e| err(e.to_string()))?;
-    let mut scenario = Scenario::parse(&text, source).map_err(|e| err(e.to_string()))?;
-    // Files named in the scenario are relative to it, as `talus run` reads them.
-    scenario.resolve_files(source.parent().unwrap_or(Path::new(".")));
-    let scene = Scene::build(scenario, source).map_err(|e| err(e.to_string()))?;
+    let scene = prepare_with(source, overrides).map_err(|e| err(e.to_string()))?;
     let outcome = run_into_own_folder(scene, dir, threads).map_err(|e| err(e.to_string()))?;
     if let Some(f) = outcome.failure {
         return Err(err(format!("the run stopped: {f}")));
@@ -518,36 +494,6 @@ fn write_chart(
     Ok(())
 }
 
-/// Applies `key=value` (a dotted TOML key and a TOML value) to `v`.
-fn apply_override(v: &mut toml::Value, option: &str) -> Result<(), String> {
-    let (key, value) = option.split_once('=').ok_or_else(|| {
-        "expected `key=value`, e.g. `numerics.gradient_correction=true`".to_string()
-    })?;
-    let parsed: toml::Value = toml::from_str::<toml::Table>(&format!("x = {}", value.trim()))
-        .map_err(|e| format!("the value is not TOML: {e}"))?
-        .remove("x")
-        .ok_or("no value")?;
-    set_key(v, key.trim(), parsed)
-}
-
-fn set_key(v: &mut toml::Value, key: &str, value: toml::Value) -> Result<(), String> {
-    let mut cur = v;
-    let parts: Vec<&str> = key.split('.').collect();
-    for (k, part) in parts.iter().enumerate() {
-        let table = cur
-            .as_table_mut()
-            .ok_or_else(|| format!("`{key}`: {part} is not inside a table"))?;
-        if k + 1 == parts.len() {
-            table.insert(part.to_string(), value);
-            return Ok(());
-        }
-        cur = table
-            .entry(part.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -567,15 +513,5 @@ mod tests {
         let (limit, how) = richardson(&dx, &f);
         assert!((limit - 2.0).abs() < 1e-12, "{limit}");
         assert!(how.contains("observed order 1.50"), "{how}");
-    }
-
-    #[test]
-    fn overrides_set_dotted_keys() {
-        let mut v: toml::Value = toml::from_str("[numerics]\ndx = 0.01\n").unwrap();
-        apply_override(&mut v, "numerics.gradient_correction=true").unwrap();
-        apply_override(&mut v, "bed.friction = { kind = \"no_slip\" }").unwrap();
-        assert_eq!(v["numerics"]["gradient_correction"].as_bool(), Some(true));
-        assert_eq!(v["bed"]["friction"]["kind"].as_str(), Some("no_slip"));
-        assert!(apply_override(&mut v, "no equals sign").is_err());
     }
 }

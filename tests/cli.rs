@@ -3,47 +3,11 @@
 mod common;
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn talus(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_talus"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("talus runs")
-}
+use common::{talus, write};
 
-const TINY: &str = r#"
-title = "tiny granular block"
-[terrain]
-points = [[0.0, 0.5], [0.5, 0.2], [1.0, 0.15]]
-[material]
-density = 1500.0
-rheology = { kind = "mohr_coulomb" }
-[bed]
-friction = { kind = "coulomb", angle = 27.0 }
-[numerics]
-dx = 0.01
-sound_speed = 20.0
-[[release]]
-s_start = 0.05
-s_end = 0.25
-thickness = 0.04
-[[structure]]
-s = 0.8
-height = 0.03
-[end]
-time = 0.05
-[output]
-interval = 0.01
-snapshot_every = 2
-"#;
-
-fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
+const TINY: &str = include_str!("scenes/tiny.toml");
 
 #[test]
 fn tiny_run_writes_every_output_with_its_definitions() {
@@ -430,22 +394,20 @@ fn sigterm_stops_a_run_as_sigint_does() {
 }
 
 /// A run stopped by SIGINT leaves a checkpoint; `talus resume` takes it to the end, at another
-/// thread count, and every table and snapshot is byte for byte the run made in one go.
+/// thread count, and every table and snapshot is byte for byte the run made in one go. The
+/// run's length is set on the command line (`--set`): resume sets it again.
 #[cfg(unix)]
 #[test]
 fn talus_resume_ends_a_run_stopped_by_sigint_as_the_run_in_one_go() {
     let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "scene.toml", TINY);
     // About 2.5 s of wall time in one go: long enough to be stopped after three rows.
-    let scene = TINY
-        .replace("time = 0.05", "time = 3.0")
-        .replace("snapshot_every = 2", "snapshot_every = 20");
-    write(dir.path(), "scene.toml", &scene);
-    let whole = talus(
-        &["run", "scene.toml", "-o", "whole", "-q", "--no-report"],
-        dir.path(),
-    );
-    assert!(whole.status.success());
-    let extra = ["--threads", "1", "--checkpoint-every", "0.5", "--no-report"];
+    let set = ["--set", "end.time=3.0", "--set", "output.snapshot_every=20"];
+    let mut one_go = vec!["run", "scene.toml", "-o", "whole", "-q", "--no-report"];
+    one_go.extend(set);
+    assert!(talus(&one_go, dir.path()).status.success());
+    let mut extra = vec!["--threads", "1", "--checkpoint-every", "0.5", "--no-report"];
+    extra.extend(set);
     let (status, stderr) = signal_a_run(dir.path(), "scene.toml", "parts", &extra, "-INT");
     assert_eq!(status.code(), Some(130), "{stderr}");
     assert!(
@@ -466,6 +428,11 @@ fn talus_resume_ends_a_run_stopped_by_sigint_as_the_run_in_one_go() {
             .unwrap();
     assert_eq!(summary["status"], "completed");
     assert_eq!(summary["run"]["resumes"], 1);
+    assert_eq!(
+        summary["end_time_s"], 3.0,
+        "the end time set on the command line"
+    );
+    assert_eq!(summary["overrides"][0], "--set end.time=3.0");
     assert!(!parts.join("checkpoint.bin").exists());
     let snapshots: Vec<String> = std::fs::read_dir(dir.path().join("whole/snapshots"))
         .unwrap()
@@ -477,6 +444,7 @@ fn talus_resume_ends_a_run_stopped_by_sigint_as_the_run_in_one_go() {
         "structures.csv",
         "envelopes.csv",
         "particles.pvd",
+        "scenario.resolved.toml",
     ];
     for file in tables.iter().map(|t| t.to_string()).chain(snapshots) {
         let a = std::fs::read(dir.path().join("whole").join(&file)).unwrap();
@@ -857,22 +825,22 @@ fn converge_runs_each_spacing_and_option_and_charts_error_against_cost() {
         png_size(&std::fs::read(conv.join("convergence.png")).unwrap()),
         (960, 540)
     );
-    // A malformed option is named.
-    let out = talus(
-        &[
-            "converge",
-            "tiny.toml",
-            "--dx",
-            "0.02",
-            "--compare",
-            "oops",
-            "-o",
-            "c2",
-        ],
-        dir.path(),
-    );
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("option `oops`"));
+    // A malformed option, or one the scenario does not take (read as `talus run --set` reads
+    // its keys), is named before any run.
+    for (option, says) in [
+        ("oops", "option `oops`: expected KEY=VALUE"),
+        (
+            "numerics.not_a_key=1",
+            "tiny.toml: --compare numerics.not_a_key=1: unknown field `not_a_key`",
+        ),
+    ] {
+        let args = ["converge", "tiny.toml", "--dx", "0.02", "--compare", option];
+        let out = talus(&[&args[..], &["-o", "c2"]].concat(), dir.path());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(says), "{stderr}");
+        assert!(!dir.path().join("c2").exists(), "no run before the check");
+    }
 }
 
 /// `--before` reads an earlier convergence.csv (a missing one is named before any run), and

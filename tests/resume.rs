@@ -9,7 +9,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use talus::run::{CheckpointError, RunError, RunOptions, RunOutcome, prepare, resume, run_scene};
+use talus::run::{
+    CheckpointError, RunError, RunOptions, RunOutcome, prepare, prepare_with, resume, run_scene,
+};
+use talus::scenario::Override;
 
 /// The shipped granular scene, cut to its first 0.3 s (15 output times), its terrain file named
 /// by an absolute path so that the scenario can live in a temporary folder.
@@ -101,8 +104,13 @@ fn stop_at(at: f64) -> (Arc<AtomicBool>, impl FnMut(f64, f64) + Send) {
 
 /// The run of `scenario` into `out`, asked to stop at `at` (s): it ends interrupted.
 fn stopped(scenario: &Path, out: &Path, threads: usize, at: f64) {
+    stopped_with(scenario, &[], out, threads, at)
+}
+
+/// The same, with `overrides` set in the scenario.
+fn stopped_with(scenario: &Path, overrides: &[Override], out: &Path, threads: usize, at: f64) {
     let (flag, mut progress) = stop_at(at);
-    let scene = prepare(scenario).unwrap();
+    let scene = prepare_with(scenario, overrides).unwrap();
     let outcome = run_scene(scene, &options(out, threads, Some(flag)), &mut progress).unwrap();
     assert_eq!(outcome.summary.status.to_string(), "interrupted");
     assert!(out.join("checkpoint.bin").exists());
@@ -198,6 +206,70 @@ fn a_granular_run_stopped_twice_and_resumed_ends_as_the_run_in_one_go() {
         last.summary.run.particle_steps,
         reference.summary.run.particle_steps
     );
+}
+
+/// A run with keys set on the command line, its scenario named by a path relative to the
+/// working directory (as `talus run scenarios/x.toml --set …` names it), stopped twice and
+/// resumed twice: each resume sets the keys again and finds the scenario by the name the run
+/// gave it, and the run ends as the run in one go.
+#[test]
+fn a_run_with_keys_set_stopped_twice_resumes_with_them_to_the_same_end() {
+    let target = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let tmp = tempfile::tempdir_in(target).unwrap();
+    let cwd = std::env::current_dir().unwrap();
+    let scenario = granular_scenario(tmp.path());
+    // Relative when the target folder is inside the package, as it is by default.
+    let relative = scenario.strip_prefix(&cwd).unwrap_or(&scenario);
+    let set = |s: &str| Override::parse("--set", s).unwrap();
+    let overrides = [set("end.time=0.25"), set("output.snapshot_every=3")];
+    let (one_go, parts) = (tmp.path().join("one_go"), tmp.path().join("parts"));
+    let scene = prepare_with(relative, &overrides).unwrap();
+    let reference = run_scene(scene, &options(&one_go, 1, None), &mut |_, _| {}).unwrap();
+    assert_eq!(reference.summary.end_time_s, 0.25, "the end time set");
+    stopped_with(relative, &overrides, &parts, 1, 0.09);
+    let second = continued(&parts, 2, Some(0.17));
+    assert_eq!(second.summary.status.to_string(), "interrupted");
+    let last = continued(&parts, 1, None);
+    assert_eq!(last.summary.status.to_string(), "completed");
+    assert_eq!(last.summary.run.resumes, 2);
+    assert_eq!(last.summary.scenario, relative.display().to_string());
+    assert_eq!(last.summary.overrides, reference.summary.overrides);
+    assert_same_run(&one_go, &parts);
+}
+
+/// An input file that changed since the stop, by a comment line only: its SHA-256 in the
+/// resolved scenario no longer agrees, and the resume is refused.
+#[test]
+fn a_changed_input_file_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let csv = tmp.path().join("slope.csv");
+    std::fs::copy(root.join("terrain/lab_slope_35_to_3.csv"), &csv).unwrap();
+    let text = std::fs::read_to_string(granular_scenario(tmp.path())).unwrap();
+    let scenario = tmp.path().join("local.toml");
+    let local = text.replace(
+        &format!(
+            "csv = {:?}",
+            root.join("terrain/lab_slope_35_to_3.csv")
+                .display()
+                .to_string()
+        ),
+        "csv = \"slope.csv\"",
+    );
+    assert!(local.contains("csv = \"slope.csv\""));
+    std::fs::write(&scenario, local).unwrap();
+    let out = tmp.path().join("run");
+    stopped(&scenario, &out, 1, 0.05);
+    let resolved = std::fs::read_to_string(out.join("scenario.resolved.toml")).unwrap();
+    assert!(resolved.contains("csv = \"../slope.csv\""), "{resolved}");
+    let profile = std::fs::read_to_string(&csv).unwrap();
+    std::fs::write(&csv, format!("# edited\n{profile}")).unwrap();
+    match resume(&options(&out, 1, None), &mut |_, _| {}) {
+        Err(RunError::Checkpoint(e @ CheckpointError::ScenarioChanged { .. })) => {
+            assert!(e.to_string().contains("no longer resolves"), "{e}")
+        }
+        other => panic!("expected a changed input, got {other:?}"),
+    }
 }
 
 #[test]

@@ -24,9 +24,9 @@ pub struct ConvergeArgs {
     /// coarsest spacing that is.
     #[arg(long)]
     pub tolerance: Option<f64>,
-    /// Also run every spacing with this TOML override (`key=value`), e.g.
-    /// `--compare numerics.gradient_correction=true`. Repeatable: each override is a series
-    /// of its own, beside the scenario as given.
+    /// Also run every spacing with this TOML override (`key=value`, read as `talus run --set`
+    /// reads it), e.g. `--compare numerics.gradient_correction=true`. Repeatable: each
+    /// override is a series of its own, beside the scenario as given.
     #[arg(long)]
     pub compare: Vec<String>,
     /// An earlier study to draw on the same axes, dashed: `LABEL=PATH` of its

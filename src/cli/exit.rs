@@ -132,7 +132,7 @@ impl From<ReportError> for CliError {
 impl From<ConvergeError> for CliError {
     fn from(e: ConvergeError) -> Self {
         match e {
-            ConvergeError::Scenario { .. }
+            ConvergeError::Scenario(_)
             | ConvergeError::Option { .. }
             | ConvergeError::Before { .. } => Self::Input(e.into()),
             // An unwritable study file has always exited 1 with the failed runs, not 3.

@@ -12,7 +12,8 @@ use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
 use talus::measure::cut::CutInfluence;
 use talus::output::summary::{Status, Summary};
-use talus::run::{RunError, RunOptions, check_directory, checkpoint_of, prepare, run_scene};
+use talus::run::{RunError, RunOptions, check_directory, checkpoint_of, prepare_with, run_scene};
+use talus::scenario::Override;
 use talus::scenario::scene::DerivedNumerics;
 
 use super::exit::{CliError, INTERRUPTED};
@@ -22,6 +23,27 @@ use super::exit::{CliError, INTERRUPTED};
 pub struct RunArgs {
     /// The scenario file (TOML).
     pub scenario: PathBuf,
+    /// Set a scenario key for this run: KEY=VALUE, a dotted key and a TOML value
+    /// (repeatable, set in order).
+    ///
+    /// For instance
+    ///
+    ///     talus run scenarios/lachamp2002_flume_weir.toml --set end.time=2 \
+    ///         --set 'structure[1].height=0.02' --set 'title="a 2 cm weir"' \
+    ///         --set 'bed.friction={ kind = "coulomb", angle = 30 }'
+    ///
+    /// The keys are those of docs/scenario.md; [N] picks the N-th [[structure]], [[release]]
+    /// or [[station]], from 1. A string is quoted for TOML inside the shell's quotes. A key
+    /// the scenario does not have, or a value of the wrong type or out of range, is refused
+    /// (exit 2). The run's scenario.resolved.toml holds the values and lists the keys set, as
+    /// does summary.json (`overrides`); `talus resume` sets them again.
+    #[arg(
+        long = "set",
+        value_name = "KEY=VALUE",
+        value_parser = set_option,
+        verbatim_doc_comment
+    )]
+    pub set: Vec<Override>,
     /// Run directory (created if missing; one that already holds files is refused, unless
     /// --force). Default: runs/<scenario file name without its extension>.
     #[arg(short, long)]
@@ -58,7 +80,7 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     let what = format!("running {}", args.scenario.display());
     // A directory in use is refused before the scene is built (a DEM may take a while).
     check_directory(&out_dir, args.force).map_err(|e| refused(e, &what))?;
-    let scene = prepare(&args.scenario)?;
+    let scene = prepare_with(&args.scenario, &args.set)?;
     if !args.quiet {
         say_start(&args.scenario, &scene.derived, &out_dir);
     }
@@ -72,6 +94,11 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
         no_report: args.no_report,
     };
     part.carry_out(|options, progress| run_scene(scene, options, progress))
+}
+
+/// A clap value parser: `--set KEY=VALUE`.
+fn set_option(setting: &str) -> Result<Override, String> {
+    Override::parse("--set", setting)
 }
 
 /// Arguments of `talus resume`.

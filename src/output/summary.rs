@@ -13,6 +13,7 @@ use super::OutputError;
 use crate::math::Real;
 use crate::measure::cut::CutInfluence;
 use crate::measure::runout::Runout;
+use crate::output::resolved::InputFile;
 use crate::scenario::scene::DerivedNumerics;
 
 /// The whole summary. Everything outside `run` is physics and does not depend on the number of
@@ -24,9 +25,17 @@ pub struct Summary {
     pub talus_version: String,
     /// The scenario file.
     pub scenario: String,
+    /// The keys set on the command line, in order (`--set numerics.dx=0.5`); the resolved
+    /// scenario holds their values. Absent when none were.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub overrides: Vec<String>,
     /// SHA-256 of the run directory's `scenario.resolved.toml` (hex): which scenario, with every
     /// default filled in, made this result.
     pub scenario_sha256: String,
+    /// The files the scenario reads, each with its key, its path from the run directory and
+    /// its SHA-256. Absent when it reads none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub inputs: Vec<InputFile>,
     /// Its title.
     pub title: String,
     /// How the run ended: `completed`, `failed` or `interrupted`.
@@ -357,7 +366,13 @@ pub(crate) mod tests {
         Summary {
             talus_version: "0.1.0".into(),
             scenario: "scenarios/flume.toml".into(),
+            overrides: vec!["--set end.time=3.0".into()],
             scenario_sha256: "0".repeat(64),
+            inputs: vec![InputFile {
+                key: "terrain.csv".into(),
+                path: "../../terrain/flume.csv".into(),
+                sha256: "1".repeat(64),
+            }],
             title: "A flume".into(),
             status: Status::Failed,
             stop_reason: "stopped by a guard: a particle left".into(),
@@ -476,10 +491,14 @@ pub(crate) mod tests {
         bare.derived.dem_profile = None;
         bare.derived.inflow = None;
         bare.derived.terrain_cut = None;
+        bare.overrides.clear();
+        bare.inputs.clear();
         for summary in [sample(), bare] {
             let text = written(&summary);
             let read = Summary::from_json(&text).unwrap();
             assert_eq!(written(&read), text);
+            assert_eq!(read.overrides, summary.overrides);
+            assert_eq!(read.inputs, summary.inputs);
             assert_eq!(read.title, summary.title);
             assert_eq!(read.error, summary.error);
             assert_eq!(read.structures.len(), summary.structures.len());

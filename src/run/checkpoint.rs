@@ -1,7 +1,8 @@
 //! `checkpoint.bin`: everything a run needs to go on from where it was, written whole or not at
 //! all ([`crate::output::atomic`]) at the output times `RunOptions::checkpoint_every` asks
 //! for, and when the run is asked to stop. `talus resume` reads it, builds the scene again from
-//! the scenario file, checks that the scenario resolves to the same text as the run's, cuts the
+//! the scenario file with the keys the run set on the command line, checks that the scenario
+//! resolves to the same text as the run's (its inputs' SHA-256 included), cuts the
 //! tables back to their length at the checkpoint and steps on: the run ends bitwise as it would
 //! have without the stop (the wall time and what depends on it aside).
 //!
@@ -17,6 +18,7 @@ use super::Tally;
 use super::observers::ObserversState;
 use crate::math::Real;
 use crate::output::{OutputError, TableLengths};
+use crate::scenario::Override;
 use crate::sph::solver::SolverState;
 
 /// The file's name in the run directory.
@@ -26,7 +28,7 @@ pub const FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8] = b"talus checkpoint\n";
 
 /// The layout of what follows; a file of another is refused.
-const FORMAT: u32 = 1;
+const FORMAT: u32 = 2;
 
 /// Why a checkpoint cannot be read or used.
 #[derive(Debug, thiserror::Error)]
@@ -98,6 +100,8 @@ pub(super) struct Checkpoint {
     pub source: PathBuf,
     /// The scenario file as an absolute path, to read it from anywhere.
     pub source_absolute: PathBuf,
+    /// The keys the run set on the command line (`--set`), in order, to set them again.
+    pub overrides: Vec<Override>,
     /// SHA-256 of the run's `scenario.resolved.toml` (hex).
     pub scenario_sha256: String,
     /// Simulated time between checkpoints (s), as the run was asked.

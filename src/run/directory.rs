@@ -11,9 +11,10 @@ use std::path::{Path, PathBuf};
 
 use super::RunError;
 use crate::measure::envelope::Envelopes;
+use crate::output::resolved::{self, InputFile, Origin, Resolved};
 use crate::output::summary::Summary;
 use crate::output::vtk::SnapshotWriter;
-use crate::output::{OutputError, atomic, envelopes, resolved};
+use crate::output::{OutputError, atomic, envelopes};
 use crate::scenario::Scenario;
 use crate::sph::Solver;
 
@@ -22,7 +23,7 @@ use crate::sph::Solver;
 /// where they create them; the test below runs a scene that writes every kind and fails on a
 /// file that is not matched here, or an entry that matched nothing.
 const WRITTEN: &[&str] = &[
-    "scenario.resolved.toml",
+    resolved::FILE,
     "timeseries.csv",
     "structures.csv",
     "face_pressure.csv",
@@ -47,8 +48,8 @@ pub(super) struct RunDirectory {
     snapshot_every: u32,
     /// Whether the state at the last output time has no snapshot yet.
     snapshot_pending: bool,
-    /// SHA-256 of `scenario.resolved.toml` as written (hex).
-    scenario_sha256: String,
+    /// `scenario.resolved.toml` as written.
+    resolved: Resolved,
 }
 
 impl RunDirectory {
@@ -56,13 +57,13 @@ impl RunDirectory {
     pub fn create(
         path: &Path,
         scenario: &Scenario,
-        source: &Path,
+        origin: Origin,
         force: bool,
     ) -> Result<Self, RunError> {
         claim(path, force)?;
-        let scenario_sha256 =
-            resolved::write(&path.join("scenario.resolved.toml"), scenario, source)?;
-        Self::with_snapshots(path, scenario, scenario_sha256, false, || {
+        let resolved = Resolved::new(scenario, origin, path)?;
+        resolved.write(path)?;
+        Self::with_snapshots(path, scenario, resolved, false, || {
             SnapshotWriter::new(path)
         })
         .map_err(RunError::from)
@@ -73,7 +74,7 @@ impl RunDirectory {
     fn with_snapshots(
         path: &Path,
         scenario: &Scenario,
-        scenario_sha256: String,
+        resolved: Resolved,
         snapshot_pending: bool,
         writer: impl FnOnce() -> Result<SnapshotWriter, OutputError>,
     ) -> Result<Self, OutputError> {
@@ -88,22 +89,23 @@ impl RunDirectory {
             snapshots,
             snapshot_every,
             snapshot_pending,
-            scenario_sha256,
+            resolved,
         })
     }
 
-    /// The directory of a run continued from a checkpoint: taken as it is, with the
+    /// The directory of a run continued from a checkpoint: taken as it is (`resolved`: its
+    /// resolved scenario, as checked against the checkpoint), with the
     /// snapshots the checkpoint lists (`snapshots`: time (s) and file of each; `pending`: the
     /// state at the last output time has none) and the files a run writes only at its end
     /// removed, since they describe the stopped run.
     pub fn continued(
         path: &Path,
         scenario: &Scenario,
-        scenario_sha256: String,
+        resolved: Resolved,
         snapshots: Vec<(crate::math::Real, String)>,
         pending: bool,
     ) -> Result<Self, OutputError> {
-        let dir = Self::with_snapshots(path, scenario, scenario_sha256, pending, || {
+        let dir = Self::with_snapshots(path, scenario, resolved, pending, || {
             SnapshotWriter::continued(path, snapshots)
         })?;
         for end in ["envelopes.csv", "summary.json", "report.html"] {
@@ -150,7 +152,12 @@ impl RunDirectory {
 
     /// SHA-256 of the resolved scenario it holds (hex).
     pub fn scenario_sha256(&self) -> &str {
-        &self.scenario_sha256
+        &self.resolved.sha256
+    }
+
+    /// The input files its resolved scenario lists.
+    pub fn inputs(&self) -> &[InputFile] {
+        &self.resolved.inputs
     }
 
     /// Where it is.

@@ -40,9 +40,10 @@ use self::stop::{Output, Stop, StopReason};
 use self::summarise::{Ending, run_info, summary};
 use crate::math::Real;
 use crate::measure::FlowRecord;
+use crate::output::resolved::{Origin, Resolved};
 use crate::output::summary::{Status, Summary};
 use crate::output::{OutputError, Tables};
-use crate::scenario::{Scenario, ScenarioError, Scene};
+use crate::scenario::{Override, Scenario, ScenarioError, Scene};
 use crate::sph::{Solver, SolverError};
 
 /// Options of a run that are not physics.
@@ -123,8 +124,16 @@ pub fn check_directory(dir: &Path, force: bool) -> Result<(), RunError> {
 
 /// Loads and builds a scene from a scenario file.
 pub fn prepare(path: &Path) -> Result<Scene, ScenarioError> {
-    let scenario = Scenario::load(path)?;
-    Scene::build(scenario, path)
+    prepare_with(path, &[])
+}
+
+/// Loads a scenario file with `overrides` set in it, in order (`talus run --set`), and builds
+/// its scene, which records them.
+pub fn prepare_with(path: &Path, overrides: &[Override]) -> Result<Scene, ScenarioError> {
+    let scenario = Scenario::load_with(path, overrides)?;
+    let mut scene = Scene::build(scenario, path)?;
+    scene.overrides = overrides.to_vec();
+    Ok(scene)
 }
 
 /// Runs `scene` quietly into `dir`, a folder of the caller's own (a study's or a validation
@@ -173,8 +182,9 @@ fn in_pool<T: Send>(
 }
 
 /// Continues the run in `options.out_dir` from its checkpoint (see [`RunOptions`]): the scene
-/// is built again from the scenario file the run started from, which must resolve to the
-/// same scenario; the run then goes on to its end as it would have without the stop, bitwise
+/// is built again from the scenario file the run started from, with the keys the run set on
+/// the command line set again, and it must resolve to the same scenario (its inputs'
+/// SHA-256 included); the run then goes on to its end as it would have without the stop, bitwise
 /// (the wall time and the figures made from it aside), at any number of threads.
 /// `options.force` is not read; `options.checkpoint_every` replaces the run's own when set.
 pub fn resume(
@@ -183,23 +193,20 @@ pub fn resume(
 ) -> Result<RunOutcome, RunError> {
     let dir = &options.out_dir;
     let checkpoint = Checkpoint::read(dir)?;
-    let scene = prepare(&checkpoint.source_absolute)?;
-    let now = crate::output::resolved::text(&scene.scenario, &checkpoint.source)
-        .map(|t| crate::output::resolved::sha256_hex(t.as_bytes()))
-        .map_err(|cause| OutputError {
-            path: dir.join("scenario.resolved.toml"),
-            cause,
-        })?;
-    if now != checkpoint.scenario_sha256 {
+    let mut scene = prepare_with(&checkpoint.source_absolute, &checkpoint.overrides)?;
+    // Named as the run named it, in the summary and the next checkpoint.
+    scene.source = checkpoint.source.clone();
+    let resolved = Resolved::new(&scene.scenario, origin(&scene), dir)?;
+    if resolved.sha256 != checkpoint.scenario_sha256 {
         return Err(CheckpointError::ScenarioChanged {
             source_file: checkpoint.source.clone(),
             dir: dir.clone(),
             was: checkpoint.scenario_sha256.clone(),
-            now,
+            now: resolved.sha256,
         }
         .into());
     }
-    let start = Start::Resumed(Box::new(checkpoint));
+    let start = Start::Resumed(Box::new((checkpoint, resolved)));
     in_pool(options.threads, |threads| {
         run_in_pool(scene, options, threads, progress, start)
     })
@@ -229,10 +236,107 @@ struct Tally {
     resumes: u32,
 }
 
-/// How a run starts: from the scene's initial state, or from a checkpoint of it.
+/// How a run starts: from the scene's initial state, or from a checkpoint of it (with the
+/// resolved scenario, checked against it).
 enum Start {
     New,
-    Resumed(Box<Checkpoint>),
+    Resumed(Box<(Checkpoint, Resolved)>),
+}
+
+/// Where the scenario of `scene` came from, as its resolved scenario says.
+fn origin(scene: &Scene) -> Origin<'_> {
+    Origin {
+        source: &scene.source,
+        overrides: &scene.overrides,
+        inputs: &scene.inputs,
+    }
+}
+
+/// A run directory opened for the run loop, and what the loop starts from.
+struct Opening {
+    dir: RunDirectory,
+    observers: Observers,
+    tally: Tally,
+    /// Whether the run starts within an output interval (from the checkpoint of a stop).
+    within_interval: bool,
+    /// Simulated time between checkpoints (s).
+    every: Option<Real>,
+    /// The scenario file as an absolute path, for the checkpoints.
+    source_absolute: PathBuf,
+}
+
+/// The start of a new run: the run directory claimed, the resolved scenario written, the state
+/// at t = 0 measured and its snapshot written.
+fn begin(scene: &mut Scene, options: &RunOptions) -> Result<Opening, RunError> {
+    let mut dir = RunDirectory::create(
+        &options.out_dir,
+        &scene.scenario,
+        origin(scene),
+        options.force,
+    )?;
+    let solver = &mut scene.solver;
+    let tally = Tally {
+        rows: 0,
+        particle_steps: 0,
+        peak: PeakMemory::of(solver),
+        initial_mass: released_mass(solver),
+        wall_time_before: 0.0,
+        resumes: 0,
+    };
+    let tables = Tables::new(dir.path());
+    let mut observers = Observers::new(solver, &scene.scenario, &tables, None)?;
+    solver.evaluate();
+    observers.observe(solver)?;
+    dir.snapshot_start(solver)?;
+    // Where a checkpoint finds the scenario again, from any working directory.
+    let source_absolute =
+        std::path::absolute(&scene.source).unwrap_or_else(|_| scene.source.clone());
+    Ok(Opening {
+        dir,
+        observers,
+        tally,
+        within_interval: false,
+        every: options.checkpoint_every,
+        source_absolute,
+    })
+}
+
+/// A run taken up from its checkpoint `cp` (with its resolved scenario, checked against it):
+/// the run directory continued, the measurements and the solver restored.
+fn take_up(
+    scene: &mut Scene,
+    options: &RunOptions,
+    (cp, resolved): (Checkpoint, Resolved),
+) -> Result<Opening, RunError> {
+    let dir = RunDirectory::continued(
+        &options.out_dir,
+        &scene.scenario,
+        resolved,
+        cp.snapshots.0,
+        cp.snapshots.1,
+    )?;
+    let tables = Tables {
+        dir: dir.path(),
+        continued: Some(&cp.tables),
+    };
+    let observers = Observers::new(&scene.solver, &scene.scenario, &tables, Some(cp.observers))?;
+    scene
+        .solver
+        .restore(cp.solver)
+        .map_err(|e| CheckpointError::Misfit {
+            dir: options.out_dir.clone(),
+            why: e.to_string(),
+        })?;
+    let mut tally = cp.tally;
+    tally.resumes += 1;
+    Ok(Opening {
+        dir,
+        observers,
+        tally,
+        within_interval: cp.place == Place::WithinInterval,
+        every: options.checkpoint_every.or(cp.every),
+        source_absolute: cp.source_absolute,
+    })
 }
 
 /// The run loop: from one output time to the next until a stop condition holds.
@@ -243,67 +347,33 @@ fn run_in_pool(
     progress: &mut (dyn FnMut(Real, Real) + Send),
     start: Start,
 ) -> Result<RunOutcome, RunError> {
+    let began = Instant::now();
+    let mut scene = scene;
+    let Opening {
+        mut dir,
+        mut observers,
+        mut tally,
+        within_interval,
+        every,
+        source_absolute,
+    } = match start {
+        Start::New => begin(&mut scene, options)?,
+        Start::Resumed(cp) => take_up(&mut scene, options, *cp)?,
+    };
     let Scene {
         scenario,
         source,
+        overrides,
         mut solver,
         derived,
         release_top,
+        ..
     } = scene;
-    let began = Instant::now();
-    let (mut dir, mut observers, mut tally, within_interval, every) = match start {
-        Start::New => {
-            let mut dir =
-                RunDirectory::create(&options.out_dir, &scenario, &source, options.force)?;
-            let tally = Tally {
-                rows: 0,
-                particle_steps: 0,
-                peak: PeakMemory::of(&solver),
-                initial_mass: released_mass(&solver),
-                wall_time_before: 0.0,
-                resumes: 0,
-            };
-            let mut observers = Observers::new(&solver, &scenario, &Tables::new(dir.path()), None)?;
-            solver.evaluate();
-            observers.observe(&solver)?;
-            dir.snapshot_start(&solver)?;
-            (dir, observers, tally, false, options.checkpoint_every)
-        }
-        Start::Resumed(cp) => {
-            let cp = *cp;
-            let dir = RunDirectory::continued(
-                &options.out_dir,
-                &scenario,
-                cp.scenario_sha256,
-                cp.snapshots.0,
-                cp.snapshots.1,
-            )?;
-            let tables = Tables {
-                dir: dir.path(),
-                continued: Some(&cp.tables),
-            };
-            let observers = Observers::new(&solver, &scenario, &tables, Some(cp.observers))?;
-            solver
-                .restore(cp.solver)
-                .map_err(|e| CheckpointError::Misfit {
-                    dir: options.out_dir.clone(),
-                    why: e.to_string(),
-                })?;
-            let mut tally = cp.tally;
-            tally.resumes += 1;
-            let every = options.checkpoint_every.or(cp.every);
-            (
-                dir,
-                observers,
-                tally,
-                cp.place == Place::WithinInterval,
-                every,
-            )
-        }
-    };
     let mut saver = Saver {
         schedule: Schedule::new(every, solver.time()),
         source: &source,
+        source_absolute,
+        overrides: &overrides,
         scenario_sha256: dir.scenario_sha256().to_string(),
         began,
         saved_rows: None,
@@ -360,7 +430,9 @@ fn run_in_pool(
     let summary = summary(Ending {
         scenario: &scenario,
         source: &source,
+        overrides: &overrides,
         scenario_sha256: dir.scenario_sha256(),
+        inputs: dir.inputs(),
         solver: &solver,
         derived,
         release_top,
@@ -390,7 +462,12 @@ fn run_in_pool(
 /// Writes the checkpoints of a run.
 struct Saver<'a> {
     schedule: Schedule,
+    /// The scenario file, as the run named it.
     source: &'a Path,
+    /// The same, absolute.
+    source_absolute: PathBuf,
+    /// The keys set on the command line.
+    overrides: &'a [Override],
     scenario_sha256: String,
     /// When this part of the run began.
     began: Instant,
@@ -429,12 +506,11 @@ impl Saver<'_> {
     ) -> Result<(), OutputError> {
         let mut tally = *tally;
         tally.wall_time_before += self.began.elapsed().as_secs_f64();
-        let source_absolute =
-            std::path::absolute(self.source).unwrap_or_else(|_| self.source.to_path_buf());
         Checkpoint {
             talus_version: env!("CARGO_PKG_VERSION").to_string(),
             source: self.source.to_path_buf(),
-            source_absolute,
+            source_absolute: self.source_absolute.clone(),
+            overrides: self.overrides.to_vec(),
             scenario_sha256: self.scenario_sha256.clone(),
             every: self.schedule.every(),
             place,

@@ -6,17 +6,22 @@ use super::observers::Observers;
 use super::stop::StopReason;
 use crate::math::Real;
 use crate::measure::cut::{CutInfluence, CutRun, cut_influence};
+use crate::output::resolved::InputFile;
 use crate::output::summary::{Guards, MassBalance, ParticleCounts, RunInfo, Summary};
-use crate::scenario::Scenario;
 use crate::scenario::scene::DerivedNumerics;
+use crate::scenario::{Override, Scenario};
 use crate::sph::{Solver, SolverError};
 
 /// A finished (or stopped) run, as the summary reads it.
 pub(super) struct Ending<'a> {
     pub scenario: &'a Scenario,
     pub source: &'a Path,
+    /// The keys set on the command line.
+    pub overrides: &'a [Override],
     /// SHA-256 of `scenario.resolved.toml` (hex).
     pub scenario_sha256: &'a str,
+    /// The input files, as the resolved scenario lists them.
+    pub inputs: &'a [InputFile],
     pub solver: &'a Solver,
     pub derived: DerivedNumerics,
     /// Highest point of the release (s, z) (m).
@@ -39,7 +44,9 @@ pub(super) fn summary(end: Ending) -> Summary {
     Summary {
         talus_version: env!("CARGO_PKG_VERSION").into(),
         scenario: end.source.display().to_string(),
+        overrides: end.overrides.iter().map(|o| o.to_string()).collect(),
         scenario_sha256: end.scenario_sha256.to_string(),
+        inputs: end.inputs.to_vec(),
         title: scenario.title.clone(),
         status: end.stop_reason.status(),
         stop_reason: end.stop_reason.to_string(),

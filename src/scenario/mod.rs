@@ -4,13 +4,20 @@
 //!   units and default, and its validation.
 //! - [`structures`]: weirs, dams and end walls as convex polygons on the profile.
 //! - [`release`]: the release block, as particles.
+//! - [`overrides`]: keys set on the command line (`--set KEY=VALUE`), applied to the
+//!   scenario's TOML before it is read.
+//! - [`inputs`]: the files a scenario reads, each with its SHA-256.
 //! - [`scene`]: scenario → profile → walls → particles → [`crate::sph::Solver`].
 
+pub mod inputs;
+pub mod overrides;
 pub mod release;
 pub mod scene;
 pub mod schema;
 pub mod structures;
 
+pub use inputs::Input;
+pub use overrides::Override;
 pub use scene::Scene;
 pub use schema::Scenario;
 
@@ -35,6 +42,17 @@ pub enum ScenarioError {
         /// The scenario file.
         path: PathBuf,
         /// What is wrong, with line and key.
+        message: String,
+    },
+    /// A key set on the command line (`--set KEY=VALUE`) does not fit the scenario: a key the
+    /// schema does not know, a value of the wrong type or out of range.
+    #[error("{path}: {given}: {message}")]
+    Override {
+        /// The scenario file.
+        path: PathBuf,
+        /// The override as given (`--set numerics.dx=0.5`).
+        given: String,
+        /// What is wrong, and what was expected.
         message: String,
     },
     /// A value is out of range or inconsistent.

@@ -1,7 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 use talus::measure::FlowRecord;
 use talus::run::{RunOptions, RunOutcome, run_scene};
@@ -52,4 +53,32 @@ pub fn data_rows_mixed(text: &str) -> Vec<Vec<String>> {
         .skip(1)
         .map(|l| l.split(',').map(str::to_string).collect())
         .collect()
+}
+
+/// `talus ARGS` run in `dir`, to its end.
+pub fn talus(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_talus"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("talus runs")
+}
+
+/// `talus ARGS` run in `dir`, which must succeed (its stderr is the failure's message).
+pub fn talus_ok(args: &[&str], dir: &Path) -> Output {
+    let out = talus(args, dir);
+    assert!(
+        out.status.success(),
+        "talus {}: {}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Writes `text` into `dir/name` and returns its path.
+pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
 }

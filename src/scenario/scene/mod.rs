@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::ScenarioError;
 use super::schema::Scenario;
+use super::{Input, Override, ScenarioError};
 use crate::math::Real;
 use crate::sph::eos::LinearEos;
 use crate::sph::solver::Solver;
@@ -80,6 +80,11 @@ pub struct Scene {
     pub scenario: Scenario,
     /// Where the scenario came from.
     pub source: PathBuf,
+    /// The keys set on the command line, in order, before the scenario was read (none for a
+    /// scenario used as it is).
+    pub overrides: Vec<Override>,
+    /// The files the scenario reads, with their SHA-256.
+    pub inputs: Vec<Input>,
     /// The solver, at t = 0.
     pub solver: Solver,
     /// Derived numerics.
@@ -89,7 +94,8 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Builds the scene of a validated scenario. `source` names it in messages.
+    /// Builds the scene of a validated scenario. `source` names it in messages. Its
+    /// [`Scene::overrides`] are none: the caller that set some says which.
     pub fn build(mut scenario: Scenario, source: &Path) -> Result<Self, ScenarioError> {
         let src = Source(source);
         // Scenario → terrain.
@@ -165,9 +171,12 @@ impl Scene {
             terrain_cut: terrain.cut,
             warnings,
         };
+        let inputs = super::inputs::hashed(&scenario, source)?;
         Ok(Self {
             scenario,
             source: source.to_path_buf(),
+            overrides: Vec::new(),
+            inputs,
             solver,
             derived,
             release_top,

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::ScenarioError;
+use super::{Override, ScenarioError};
 use crate::math::Real;
 use crate::sph::params::{GuardLimits, Numerics};
 use crate::sph::rheology::RheologyConfig;
@@ -391,36 +391,56 @@ impl Scenario {
     /// Reads and validates a scenario file. Relative paths inside it are resolved against the
     /// file's folder.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        Self::load_with(path, &[])
+    }
+
+    /// Reads a scenario file with `overrides` set in it, in order (see
+    /// [`super::overrides`]), and validates it; relative paths inside it are resolved against
+    /// the file's folder.
+    pub fn load_with(path: &Path, overrides: &[Override]) -> Result<Self, ScenarioError> {
         let text = std::fs::read_to_string(path).map_err(|cause| ScenarioError::Io {
             path: path.to_path_buf(),
             cause,
         })?;
-        let mut scenario = Self::parse(&text, path)?;
+        let mut scenario = if overrides.is_empty() {
+            Self::parse(&text, path)?
+        } else {
+            super::overrides::apply(&text, path, overrides)?
+        };
         scenario.resolve_files(path.parent().unwrap_or(Path::new(".")));
         Ok(scenario)
     }
 
     /// Resolves the files the scenario names against `base` (the scenario's folder) and, when
-    /// they exist, makes them absolute, so that the resolved scenario written into a run
-    /// directory runs (and `talus report` redraws its terrain) from anywhere.
+    /// they exist, makes them absolute, so that the scene reads them from anywhere.
     pub fn resolve_files(&mut self, base: &Path) {
-        let resolve = |file: &mut PathBuf| {
+        for (_, file) in self.files_mut() {
             if file.is_relative() {
                 *file = base.join(&*file);
             }
             if let Ok(abs) = std::fs::canonicalize(&*file) {
                 *file = abs;
             }
-        };
-        let t = &mut self.terrain;
-        for file in [&mut t.csv, &mut t.dem, &mut t.path].into_iter().flatten() {
-            resolve(file);
         }
-        for r in &mut self.releases {
+    }
+
+    /// Every file the scenario names, with its key (`terrain.dem`, `release[1].polygon`).
+    pub fn files_mut(&mut self) -> Vec<(String, &mut PathBuf)> {
+        let t = &mut self.terrain;
+        let mut files: Vec<(String, &mut PathBuf)> = [
+            ("terrain.csv", &mut t.csv),
+            ("terrain.dem", &mut t.dem),
+            ("terrain.path", &mut t.path),
+        ]
+        .into_iter()
+        .filter_map(|(key, file)| file.as_mut().map(|f| (key.to_string(), f)))
+        .collect();
+        for (k, r) in self.releases.iter_mut().enumerate() {
             if let Some(file) = &mut r.polygon {
-                resolve(file);
+                files.push((format!("release[{}].polygon", k + 1), file));
             }
         }
+        files
     }
 
     /// Parses and validates scenario text; `path` names it in messages.
