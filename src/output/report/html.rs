@@ -227,14 +227,34 @@ fn kv(v: &Value) -> String {
     }
 }
 
-/// A number: whole numbers as they are, others to four decimals, "–" where not finite.
+/// A number in engineering form: whole numbers as they are; others to four significant
+/// figures, trailing zeros dropped, in scientific notation below 10⁻³ and from 10⁶ (so that
+/// 3.75 × 10⁻⁵ does not print as 0.0000, nor 3.82 as 3.8200000000000003); "–" where not
+/// finite.
 fn num(x: Real) -> String {
     if !x.is_finite() {
-        "–".into()
-    } else if x.fract() == 0.0 && x.abs() < 1e15 {
-        format!("{x}")
+        return "–".into();
+    }
+    if x.fract() == 0.0 && x.abs() < 1e15 {
+        return format!("{x}");
+    }
+    let trim = |t: String| {
+        if t.contains('.') {
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            t
+        }
+    };
+    let magnitude = x.abs();
+    if (1e-3..1e6).contains(&magnitude) {
+        let decimals = (3 - magnitude.log10().floor() as i32).max(0) as usize;
+        trim(format!("{x:.decimals$}"))
     } else {
-        format!("{x:.4}")
+        let t = format!("{x:.3e}");
+        match t.split_once('e') {
+            Some((mantissa, exponent)) => format!("{}e{exponent}", trim(mantissa.to_string())),
+            None => t,
+        }
     }
 }
 
@@ -282,6 +302,24 @@ fn base64(bytes: &[u8]) -> String {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn numbers_are_in_engineering_form() {
+        for (x, shown) in [
+            (3.75e-5, "3.75e-5"),
+            (3.8200000000000003, "3.82"),
+            (0.31, "0.31"),
+            (1.617283950617284, "1.617"),
+            (142.2, "142.2"),
+            (20_073.17, "20073"),
+            (-0.0015, "-0.0015"),
+            (2.5e7 + 0.5, "2.5e7"),
+            (12345.0, "12345"),
+            (f64::NAN, "–"),
+        ] {
+            assert_eq!(super::num(x), shown, "{x}");
+        }
+    }
+
     #[test]
     fn base64_matches_rfc_4648_examples() {
         for (plain, coded) in [

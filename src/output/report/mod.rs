@@ -148,7 +148,7 @@ mod tests {
             "<title>talus report: A flume</title>",
             "Status: <b>failed</b> (stopped by a guard: a particle left)",
             "<h3>weir</h3>",
-            "<td>1.7000</td>",
+            "<td>1.7</td>",
             "The dead zone reached the probe",
             "<th>viscous</th><td>–</td>",
             "<th>error</th><td>a particle left</td>",
