@@ -47,6 +47,7 @@ pub(super) fn summary(end: Ending) -> Summary {
     } = end;
     let last = end.observers.records.last().copied().unwrap_or_default();
     let tracker = &end.observers.tracker;
+    let runout = runout(&end);
     Summary {
         talus_version: env!("CARGO_PKG_VERSION").into(),
         scenario: end.source.display().to_string(),
@@ -61,7 +62,7 @@ pub(super) fn summary(end: Ending) -> Summary {
         end_time_s: solver.time(),
         particles: particle_counts(solver),
         mass_balance: mass_balance(solver, end.initial_mass),
-        runout: runout(&end),
+        runout: runout.clone(),
         max_speed_m_s: tracker.max_speed,
         max_speed_time_s: tracker.max_speed_time,
         structures: end.observers.structures.summaries(),
@@ -74,7 +75,7 @@ pub(super) fn summary(end: Ending) -> Summary {
                 .filter(|nu| nu.is_finite())
                 .map(|nu| nu * scenario.material.density),
         },
-        map: end.map.map(|m| map_points(&end, m)),
+        map: end.map.map(|m| map_points(&end, &runout, m)),
         derived: end.derived,
         run: end.run,
     }
@@ -98,9 +99,8 @@ fn runout(end: &Ending) -> Runout {
 /// The run's points on the map: the runout, the release top, each pressure runout reached and
 /// each structure's face; a point whose chainage is off the map (no runout in a run that ended
 /// at once) is left out.
-fn map_points(end: &Ending, map: &MapPath) -> MapPoints {
+fn map_points(end: &Ending, runout: &Runout, map: &MapPath) -> MapPoints {
     let profile = end.solver.walls().profile();
-    let runout = runout(end);
     let mut named: Vec<(&str, String, Real)> = vec![
         ("runout", "runout".into(), runout.runout_s_m),
         ("release_top", "release top".into(), end.release_top.0),
