@@ -27,6 +27,8 @@
 //! - [`run`]: drives a scenario from start to end (its stop conditions as a type) and writes
 //!   the run directory.
 //! - [`bench`](mod@bench): solver throughput at several sizes and thread counts (`talus bench`).
+//! - [`compare`]: several finished runs, and along-path tables of other tools, side by side
+//!   (`talus compare`).
 //! - [`converge`]: one scenario at successive spacings, each result's estimated error against
 //!   the run's cost (`talus converge`).
 //! - [`validate`]: the verification and validation cases against their references
@@ -47,6 +49,7 @@
 //!   GeoTIFFs are read in pure Rust.
 
 pub mod bench;
+pub mod compare;
 pub mod converge;
 pub mod math;
 pub mod measure;

@@ -41,6 +41,10 @@ enum Command {
     /// Rebuild the plots (PNG and SVG) and `report.html` of a finished run from its files,
     /// without re-running.
     Report(cli::report::ReportArgs),
+    /// Put finished runs (and along-path tables of other tools) side by side: runout, α,
+    /// loads and k with their differences from the first run, and fronts, envelopes and loads
+    /// on the same axes.
+    Compare(cli::compare::CompareArgs),
     /// Sample a DEM along a flow path: the profile z(s) as CSV, and optionally a plot.
     Profile(cli::profile::ProfileArgs),
 }
@@ -53,6 +57,7 @@ fn main() -> ExitCode {
         Command::Converge(args) => cli::converge::converge(args),
         Command::Validate(args) => cli::validate::validate(args),
         Command::Report(args) => cli::report::report(args),
+        Command::Compare(args) => cli::compare::compare(args),
         Command::Profile(args) => cli::profile::profile(args),
     };
     cli::exit::exit_code(result)

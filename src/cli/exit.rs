@@ -129,6 +129,17 @@ impl From<ReportError> for CliError {
     }
 }
 
+impl From<talus::compare::CompareError> for CliError {
+    fn from(e: talus::compare::CompareError) -> Self {
+        use talus::compare::CompareError as E;
+        match e {
+            E::Run(r) => Self::from(r),
+            E::AlongPath { .. } | E::TooFew(_) => Self::Input(e.into()),
+            E::Output(_) => Self::Output(e.into()),
+        }
+    }
+}
+
 impl From<ConvergeError> for CliError {
     fn from(e: ConvergeError) -> Self {
         match e {

@@ -2,6 +2,7 @@
 //! function that carries it out; [`exit`] turns that function's result into the exit code.
 
 pub mod bench;
+pub mod compare;
 pub mod converge;
 pub mod exit;
 pub mod profile;

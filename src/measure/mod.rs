@@ -6,11 +6,13 @@
 //! - [`runout`]: the farthest chainage reached by material over the run, and the travel angle.
 //! - [`column`](mod@column): the flow in a column normal to the bed at one chainage; the approaching flow
 //!   at a probe (depth, density, depth-averaged velocity, Froude number).
+//! - [`crest`]: how high the flow runs up a structure, and the mass beyond its crest.
 //! - [`dead_zone`]: near-rest material against a structure: its length and height.
 //! - [`velocity_profile`]: velocity profiles normal to the bed at stations.
 //! - [`cut`]: whether cutting the profile (`terrain.keep`) influenced the run.
 
 pub mod column;
+pub mod crest;
 pub mod cut;
 pub mod dead_zone;
 pub mod envelope;

@@ -6,6 +6,7 @@
 //! - [`face_pressure`] writes `face_pressure.csv`.
 //! - [`probes`] writes `probes.csv`.
 //! - [`dead_zones`] writes `dead_zones.csv`.
+//! - [`crest`](mod@crest) writes `crest.csv`.
 //! - [`velocity_profiles`] writes `velocity_profiles.csv`.
 //! - [`summary`] writes `summary.json` and reads it back.
 //! - [`vtk`] writes particle snapshots `snapshots/particles_NNNNN.vtp` and the `particles.pvd`
@@ -22,6 +23,7 @@
 
 pub mod along_path;
 pub mod atomic;
+pub mod crest;
 pub mod dead_zones;
 pub mod envelopes;
 pub mod face_pressure;
@@ -58,6 +60,7 @@ pub const TABLES: &[&str] = &[
     face_pressure::FILE,
     probes::FILE,
     dead_zones::FILE,
+    crest::FILE,
     velocity_profiles::FILE,
 ];
 

@@ -259,7 +259,9 @@ pub struct Assessment {
     /// ρv² of the approaching flow (Pa).
     #[serde(deserialize_with = "real")]
     pub rho_v2_pa: Real,
-    /// k = P_max/(ρv²): the peak face pressure over the approaching flow's ρv².
+    /// k = P_max/(ρv²): the peak face pressure over the approaching flow's ρv². This and the
+    /// other k are null for an approaching flow at rest (Fr < 0.1, ρv² below 1 % of the
+    /// hydrostatic pressure).
     #[serde(deserialize_with = "real")]
     pub k_peak: Real,
     /// k of the mean pressure: (mean normal force over the loaded times / approach depth)/(ρv²).
@@ -291,6 +293,87 @@ pub struct Assessment {
     /// Near-rest speed of the dead-zone definition (m/s).
     #[serde(deserialize_with = "real")]
     pub rest_speed_m_s: Real,
+    /// The approaching flow's regime: `supercritical` (Fr > 1), `subcritical` (Fr < 1) or
+    /// `unknown` (no approaching flow measured).
+    pub regime: String,
+    /// The hydrostatic pressure of the approaching flow at the bed, ρ g h cos θ (Pa).
+    #[serde(deserialize_with = "real")]
+    pub hydrostatic_pa: Real,
+    /// k of the dynamic part alone: (P_band − ρ g h cos θ)/(ρv²), P_band the design band's
+    /// peak ([`Design::peak_band_pressure_pa`]). At low Froude numbers the hydrostatic part
+    /// dominates (its ratio to ρv² is 1/Fr²) and k_peak, which divides all of P by ρv², grows
+    /// without meaning; this is the k that stays comparable.
+    #[serde(deserialize_with = "real")]
+    pub k_dynamic: Real,
+    /// The design values.
+    pub design: Design,
+}
+
+/// A structure's design values: the robust peak load, the stated rule and factor, run-up and
+/// overtopping.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Design {
+    /// Height of the face band the pressure is averaged over (m).
+    #[serde(deserialize_with = "real")]
+    pub band_m: Real,
+    /// Length of the time window the pressure and force are averaged over (s).
+    #[serde(deserialize_with = "real")]
+    pub window_s: Real,
+    /// Output times in the window that gave the peak (1 when the output interval is longer
+    /// than the window: then the peak is an instant's).
+    pub window_samples: usize,
+    /// The largest mean pressure over the band and the window (Pa): the robust peak.
+    #[serde(deserialize_with = "real")]
+    pub peak_band_pressure_pa: Real,
+    /// Start of the window that gave it (s).
+    #[serde(deserialize_with = "real")]
+    pub peak_band_pressure_time_s: Real,
+    /// The largest mean normal force over the window (N/m).
+    #[serde(deserialize_with = "real")]
+    pub peak_window_force_n_per_m: Real,
+    /// The rule of the design pressure, in words.
+    pub rule: String,
+    /// k of the rule (–).
+    #[serde(deserialize_with = "real")]
+    pub k: Real,
+    /// Where k came from: `run` (the run's k_dynamic) or `structure.design_k`.
+    pub k_source: String,
+    /// γ, the factor on the design values (–).
+    #[serde(deserialize_with = "real")]
+    pub factor: Real,
+    /// Design pressure p_d = γ (k ρv² + ρ g h cos θ) (Pa).
+    #[serde(deserialize_with = "real")]
+    pub pressure_pa: Real,
+    /// Design force per metre of width F_d = γ (k ρv² h_l + ½ ρ g cos θ h_l²), h_l the
+    /// approaching depth up to the structure's height (N/m).
+    #[serde(deserialize_with = "real")]
+    pub force_n_per_m: Real,
+    /// Run-up height normal to the bed above the foot of the face (`crest.csv`), the largest
+    /// mean over the time window as for the pressure (m): a splash shorter than the window
+    /// does not set it.
+    #[serde(deserialize_with = "real")]
+    pub run_up_m: Real,
+    /// Start of that window (s).
+    #[serde(deserialize_with = "real")]
+    pub run_up_time_s: Real,
+    /// The largest run-up of any one output time (m).
+    #[serde(deserialize_with = "real")]
+    pub run_up_instant_m: Real,
+    /// The energy bound of a point mass, h + v²/(2g) (m), from the approaching flow: the run-up
+    /// of a flow that loses nothing at the face.
+    #[serde(deserialize_with = "real")]
+    pub run_up_energy_m: Real,
+    /// Height minus run-up (m); negative when the flow overtops.
+    #[serde(deserialize_with = "real")]
+    pub freeboard_m: Real,
+    /// Mass downstream of the crest at the end of the run (kg/m), the downstream outflow
+    /// included.
+    #[serde(deserialize_with = "real")]
+    pub mass_over_crest_kg_per_m: Real,
+    /// … as a fraction of the mass released and injected.
+    #[serde(deserialize_with = "real")]
+    pub mass_over_crest_fraction: Real,
 }
 
 /// Guard counts.
@@ -390,6 +473,30 @@ pub(crate) mod tests {
             dead_zone_final_length_m: 0.04,
             dead_zone_final_height_m: 0.01,
             rest_speed_m_s: 0.2,
+            regime: "subcritical".into(),
+            hydrostatic_pa: 217.8,
+            k_dynamic: 0.16,
+            design: Design {
+                band_m: 0.0025,
+                window_s: 0.032,
+                window_samples: 4,
+                peak_band_pressure_pa: 240.5,
+                peak_band_pressure_time_s: 2.48,
+                peak_window_force_n_per_m: 3.1,
+                rule: "γ (k ρv² + ρ g h cos θ)".into(),
+                k: 0.16,
+                k_source: "run".into(),
+                factor: 1.5,
+                pressure_pa: 360.75,
+                force_n_per_m: 4.2,
+                run_up_m: 0.012,
+                run_up_time_s: 2.6,
+                run_up_instant_m: 0.013,
+                run_up_energy_m: 0.0199,
+                freeboard_m: -0.002,
+                mass_over_crest_kg_per_m: 1.25,
+                mass_over_crest_fraction: 0.05,
+            },
         };
         let load = |name: &str, assessment| StructureSummary {
             name: name.into(),

@@ -31,6 +31,7 @@ const WRITTEN: &[&str] = &[
     "face_pressure.csv",
     "probes.csv",
     "dead_zones.csv",
+    "crest.csv",
     "velocity_profiles.csv",
     "envelopes.csv",
     "along_path.geojson",

@@ -65,7 +65,10 @@ pub(super) fn summary(end: Ending) -> Summary {
         runout: runout.clone(),
         max_speed_m_s: tracker.max_speed,
         max_speed_time_s: tracker.max_speed_time,
-        structures: end.observers.structures.summaries(),
+        structures: end
+            .observers
+            .structures
+            .summaries(end.initial_mass + solver.counts().injected_mass),
         terrain_cut: terrain_cut(solver, &end.derived, end.observers),
         guards: Guards {
             wall_guard: last.wall_guard,

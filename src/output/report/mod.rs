@@ -17,6 +17,7 @@ mod table;
 use std::path::{Path, PathBuf};
 
 pub use self::html::SECTIONS;
+pub(crate) use self::html::{esc as escape, figure as figure_html, num as number};
 pub use self::table::Table;
 use super::OutputError;
 use super::summary::Summary;
@@ -100,7 +101,7 @@ pub fn write(dir: &Path) -> Result<ReportFiles, ReportError> {
 }
 
 /// Reads `summary.json`; an error names the file and where serde stopped.
-fn read_summary(path: &Path) -> Result<Summary, ReportError> {
+pub(crate) fn read_summary(path: &Path) -> Result<Summary, ReportError> {
     let text = read_text(path)?;
     Summary::from_json(&text).map_err(|e| {
         let message = e.to_string();
@@ -155,6 +156,61 @@ mod tests {
             "Profile from the DEM: <table><tr><th>dem</th><td>terrain/dem.asc</td>",
         ] {
             assert!(html.contains(shown), "the report lacks {shown}");
+        }
+    }
+
+    /// Every field name of a JSON value, nested ones included.
+    fn keys(v: &serde_json::Value, out: &mut Vec<String>) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, v) in m {
+                    out.push(k.clone());
+                    keys(v, out);
+                }
+            }
+            serde_json::Value::Array(a) => a.iter().for_each(|v| keys(v, out)),
+            _ => {}
+        }
+    }
+
+    #[test]
+    fn the_answers_come_first_in_words_without_field_names() {
+        let summary = sample();
+        let text = written(&summary);
+        let dir = run_dir(&text);
+        let html = std::fs::read_to_string(write(dir.path()).unwrap().html).unwrap();
+        let start = html.find("<h2>Answers</h2>").expect("an answers section");
+        assert!(
+            html[..start].matches("<h2>").count() == 0,
+            "the answers are the first section"
+        );
+        let end = start + 5 + html[start + 5..].find("<h2>").unwrap();
+        let answers = &html[start..end];
+        let mut names = Vec::new();
+        keys(&serde_json::from_str(&text).unwrap(), &mut names);
+        // Names of more than one word (`runout_s_m`, `k_peak`): a one-word name such as
+        // `name` or `status` is an ordinary word of the text.
+        for name in names.iter().filter(|n| n.contains('_')) {
+            assert!(
+                !answers.contains(name.as_str()),
+                "the answers show `{name}`"
+            );
+        }
+        let design = &summary.structures[0].assessment.as_ref().unwrap().design;
+        for shown in [
+            "<b>weir</b> (0.01 m high at s = 1.6 m)".to_string(),
+            format!(
+                "design pressure {} kPa",
+                super::html::num(design.pressure_pa / 1000.0)
+            ),
+            "the flow overtops it by 0.002 m".into(),
+            "The flow is subcritical".into(),
+            "The run did not reach its end condition".into(),
+        ] {
+            assert!(
+                answers.contains(&shown),
+                "the answers lack {shown}: {answers}"
+            );
         }
     }
 

@@ -255,6 +255,18 @@ fn check_structure(key: &str, s: &Structure) -> Result<(), String> {
     if let Some(p) = s.load_threshold {
         positive(&format!("{key}.load_threshold"), p)?;
     }
+    if let Some(k) = s.design_k
+        && !(k.is_finite() && k >= 0.0)
+    {
+        return Err(format!("{key}.design_k must be a number ≥ 0, got {k}"));
+    }
+    positive(&format!("{key}.design_factor"), s.design_factor)?;
+    if let Some(b) = s.design_band {
+        positive(&format!("{key}.design_band"), b)?;
+    }
+    if let Some(w) = s.design_window {
+        positive(&format!("{key}.design_window"), w)?;
+    }
     Ok(())
 }
 

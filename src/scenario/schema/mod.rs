@@ -332,10 +332,34 @@ pub struct Structure {
     /// Default: half the peak of the maximum face pressure (the duration at half maximum).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub load_threshold: Option<Real>,
+    /// k of the design rule p_d = γ (k ρv² + ρ g h cos θ), with ρ, v, h the approaching flow
+    /// at the probe (–). Default: the k this run measures at the structure (the assessment's
+    /// `k_dynamic`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design_k: Option<Real>,
+    /// γ, the factor on the design pressure and force (–): a partial safety factor, or 1 for
+    /// none. Default 1.
+    #[serde(default = "default_design_factor")]
+    pub design_factor: Real,
+    /// Height of the band of the face over which the design pressure is averaged (m); the
+    /// band slides over the face and the most loaded position counts. Default: a quarter of
+    /// the loaded depth h_l (the approaching flow's depth, up to the structure's height), at
+    /// least one particle spacing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design_band: Option<Real>,
+    /// Time over which the design pressure, force and run-up are averaged (s): the largest
+    /// mean over the output times within any window this long counts. Default √(h_l/g), the
+    /// loading's time scale under Froude similarity.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design_window: Option<Real>,
 }
 
 fn default_face_angle() -> Real {
     90.0
+}
+
+fn default_design_factor() -> Real {
+    1.0
 }
 
 /// When the run ends (`[end]`).

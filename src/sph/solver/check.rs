@@ -23,6 +23,8 @@ pub struct GuardCounts {
     pub escaped: u64,
     /// Mass that left through either end (kg/m).
     pub outflow_mass: Real,
+    /// Of it, the mass that left through the downstream end (kg/m).
+    pub outflow_downstream_mass: Real,
     /// Mass that escaped (kg/m).
     pub escaped_mass: Real,
     /// Particles that entered through the inflow, the initial buffer included.
@@ -204,6 +206,7 @@ impl Solver {
             if f & LEFT_DOWNSTREAM != 0 {
                 self.counts.outflow_downstream += 1;
                 self.counts.outflow_mass += m;
+                self.counts.outflow_downstream_mass += m;
                 leaving = true;
             } else if f & LEFT_UPSTREAM != 0 {
                 self.counts.outflow_upstream += 1;
