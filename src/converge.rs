@@ -6,17 +6,19 @@
 //! against the scenario's `[reference]` value where it names one; otherwise by Richardson
 //! extrapolation f∞ = f_n + (f_n − f_{n−1})/(r^p − 1) with the observed order
 //! p = ln(|f_{n−2} − f_{n−1}|/|f_{n−1} − f_n|)/ln r from the three finest runs (p = 1 assumed,
-//! and said, with two runs or when the differences do not shrink), and error_k = |f_k − f∞|/|f∞|.
+//! and said, with two runs), and error_k = |f_k − f∞|/|f∞|. No estimate is made where the three
+//! finest runs oscillate or their differences do not shrink (the result is not converging), nor
+//! where the observed order is outside `PLAUSIBLE_ORDER`, the orders the scheme can show.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::math::Real;
-use crate::output::plot::{Chart, Series};
+use crate::output::plot::{Figure, Mark, Panel, PanelSeries, Style};
 use crate::output::report::Table;
 use crate::output::summary::Summary;
 use crate::output::{OutputError, atomic};
-use crate::run::{prepare_with, run_into_own_folder};
+use crate::run::{finished_run, prepare_with, run_into_own_folder};
 use crate::scenario::schema::ReferenceConfig;
 use crate::scenario::{Override, Scenario, ScenarioError};
 
@@ -90,16 +92,49 @@ pub struct Level {
     pub errors: Vec<Real>,
 }
 
+/// How one result's error was estimated for one option.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Method {
+    /// Option label.
+    pub option: String,
+    /// Result name (a `convergence.csv` column).
+    pub result: String,
+    /// How, in words: the reference, or the extrapolation and its observed order, or why
+    /// there is no estimate.
+    pub how: String,
+    /// The same, short, for the chart.
+    pub short: String,
+}
+
 /// The study.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Convergence {
     /// Every run, per option from coarse to fine.
     pub levels: Vec<Level>,
     /// How each result's error was estimated, per option and result.
-    pub methods: Vec<String>,
-    /// With a tolerance: per option and result, the coarsest spacing within it.
+    pub methods: Vec<Method>,
+    /// The relative error a result must be within, if one was given.
+    pub tolerance: Option<Real>,
+    /// With a tolerance: per option and result, the coarsest spacing within it, in words.
     pub chosen: Vec<String>,
 }
+
+/// Observed orders a Richardson estimate is made from. No part of the scheme is of higher
+/// order than 2 (kernel interpolation in the interior); the time splitting, the kernel
+/// gradient near a free surface or wall and the boundary force are of order 1 or less. An
+/// observed order beyond half an order outside [1, 2] is therefore not the discretisation
+/// error shrinking but an accident of three values (an order of 4.7 would give errors of
+/// 10⁻⁸); below ½ the factor 1/(r^p − 1) blows the last difference up beyond what the runs
+/// show.
+pub const PLAUSIBLE_ORDER: (Real, Real) = (0.5, 2.5);
+
+/// Headline results' panel titles and units, in the order of `RESULTS`.
+const TITLES: [(&str, &str); 4] = [
+    ("Runout", "m"),
+    ("Largest speed", "m/s"),
+    ("Peak pressure (first structure)", "Pa"),
+    ("Longest dead zone (first structure)", "m"),
+];
 
 /// Headline results: names and how to read them from a summary.
 const RESULTS: [&str; 4] = [
@@ -128,7 +163,8 @@ fn headline(s: &Summary) -> Vec<(String, Real)> {
 
 /// Runs `scenario` at `spacings` (m, any order; run coarse to fine) for each option (a list
 /// of `key=value` TOML overrides, the first being the scenario as given), writing runs,
-/// `convergence.csv`, `convergence.md` and the chart into `dir`.
+/// `convergence.csv`, `convergence.md` and the chart into `dir`. With `reuse`, a run whose
+/// folder already holds a completed run of the same resolved scenario is read, not run again.
 #[allow(clippy::too_many_arguments)]
 pub fn converge(
     scenario_path: &Path,
@@ -138,6 +174,7 @@ pub fn converge(
     before: &[Before],
     dir: &Path,
     threads: usize,
+    reuse: bool,
     progress: &mut dyn FnMut(&str, Real),
 ) -> Result<Convergence, ConvergeError> {
     // Read the earlier studies and apply every option first: a bad file or option stops the
@@ -172,13 +209,18 @@ pub fn converge(
                 &overrides,
                 &run_dir,
                 threads,
-                dx,
-                &label,
+                reuse,
+                (dx, &label),
             )?);
         }
         let (errors, how) = estimate(&spacings, &runs, reference.as_ref());
-        for (name, m) in RESULTS.iter().zip(&how) {
-            methods.push(format!("{label}: {name}: {m}"));
+        for (name, e) in RESULTS.iter().zip(how) {
+            methods.push(Method {
+                option: label.clone(),
+                result: name.to_string(),
+                how: e.how,
+                short: e.short,
+            });
         }
         if let Some(tol) = tolerance {
             chosen.extend(coarsest_within(&label, &spacings, &errors, tol));
@@ -200,6 +242,7 @@ pub fn converge(
     let c = Convergence {
         levels,
         methods,
+        tolerance,
         chosen,
     };
     write(&c, &earlier, before, dir, scenario_path)?;
@@ -229,20 +272,26 @@ fn read_earlier(before: &[Before]) -> Result<Vec<(String, Table)>, ConvergeError
     Ok(earlier)
 }
 
+/// The coarsest of `spacings` (coarse to fine, one error row each) whose estimated relative
+/// error of result `r` is within `tol`.
+fn coarsest(spacings: &[Real], errors: &[&[Real]], r: usize, tol: Real) -> Option<Real> {
+    spacings
+        .iter()
+        .zip(errors)
+        .find(|(_, e)| e[r].is_finite() && e[r] <= tol)
+        .map(|(dx, _)| *dx)
+}
+
 /// For each result with an error estimate, the coarsest spacing whose estimated relative
 /// error is within `tol`, in words.
 fn coarsest_within(label: &str, spacings: &[Real], errors: &[Vec<Real>], tol: Real) -> Vec<String> {
     let mut chosen = Vec::new();
+    let rows: Vec<&[Real]> = errors.iter().map(|e| e.as_slice()).collect();
     for (r, name) in RESULTS.iter().enumerate() {
         if errors.iter().all(|e| e[r].is_nan()) {
             continue;
         }
-        let pick = spacings
-            .iter()
-            .zip(errors)
-            .find(|(_, e)| e[r].is_finite() && e[r] <= tol)
-            .map(|(dx, _)| *dx);
-        chosen.push(match pick {
+        chosen.push(match coarsest(spacings, &rows, r, tol) {
             Some(dx) => format!(
                 "{label}: {name}: Δx = {dx} m is the coarsest spacing within {:.1} %",
                 100.0 * tol
@@ -262,8 +311,8 @@ fn run_one(
     overrides: &[Override],
     dir: &Path,
     threads: usize,
-    dx: Real,
-    option: &str,
+    reuse: bool,
+    (dx, option): (Real, &str),
 ) -> Result<Summary, ConvergeError> {
     let err = |message: String| ConvergeError::Run {
         dx,
@@ -271,6 +320,9 @@ fn run_one(
         message,
     };
     let scene = prepare_with(source, overrides).map_err(|e| err(e.to_string()))?;
+    if reuse && let Some(done) = finished_run(&scene, dir) {
+        return Ok(done);
+    }
     let outcome = run_into_own_folder(scene, dir, threads).map_err(|e| err(e.to_string()))?;
     if let Some(f) = outcome.failure {
         return Err(err(format!("the run stopped: {f}")));
@@ -278,14 +330,35 @@ fn run_one(
     Ok(outcome.summary)
 }
 
+/// An extrapolated limit and how it was found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Extrapolation {
+    /// The limit (NaN: no estimate).
+    pub limit: Real,
+    /// How, in words, with the values where there is no estimate.
+    pub how: String,
+    /// The same, short.
+    pub short: String,
+}
+
+impl Extrapolation {
+    fn none(how: String, short: &str) -> Self {
+        Self {
+            limit: Real::NAN,
+            how,
+            short: short.to_string(),
+        }
+    }
+}
+
 /// The extrapolated value of `f` (one value per spacing, coarse to fine) and how it was
 /// found: Richardson extrapolation from the finest runs (module docs).
-pub fn richardson(spacings: &[Real], f: &[Real]) -> (Real, String) {
+pub fn richardson(spacings: &[Real], f: &[Real]) -> Extrapolation {
     let n = f.len();
     if n < 2 || !f.iter().all(|v| v.is_finite()) {
-        return (
-            Real::NAN,
+        return Extrapolation::none(
             "not estimated (a missing value or one run)".into(),
+            "no estimate: a missing value or one run",
         );
     }
     let ratio = spacings[n - 2] / spacings[n - 1];
@@ -294,30 +367,50 @@ pub fn richardson(spacings: &[Real], f: &[Real]) -> (Real, String) {
     let mut said = "order 1 assumed (two runs)".to_string();
     if n >= 3 {
         let d0 = f[n - 2] - f[n - 3];
+        let values = format!("{:.4e}, {:.4e}, {:.4e}", f[n - 3], f[n - 2], f[n - 1]);
         if d0 * d1 < 0.0 {
             // An oscillating sequence has no observed order; extrapolating it would name a
             // limit between the runs and call the coarsest run converged.
-            return (
-                Real::NAN,
-                format!(
-                    "not estimated (the three finest runs oscillate: {:.4e}, {:.4e}, {:.4e})",
-                    f[n - 3],
-                    f[n - 2],
-                    f[n - 1]
-                ),
+            return Extrapolation::none(
+                format!("not converging (the three finest runs oscillate: {values})"),
+                "not converging: the three finest runs oscillate",
             );
         }
-        if d1.abs() > 0.0 && d0.abs() > d1.abs() {
-            p = (d0.abs() / d1.abs()).ln() / ratio.ln();
-            said = format!("observed order {p:.2}");
-        } else {
-            said = "order 1 assumed (the differences do not shrink)".into();
+        if d1 == 0.0 && d0 == 0.0 {
+            // The same value three times: converged to the last digit.
+            return Extrapolation {
+                limit: f[n - 1],
+                how: "the three finest runs agree exactly".into(),
+                short: "the three finest runs agree exactly".into(),
+            };
         }
+        if d0.abs() <= d1.abs() {
+            return Extrapolation::none(
+                format!("not converging (the differences do not shrink: {values})"),
+                "not converging: the differences do not shrink",
+            );
+        }
+        p = if d1 == 0.0 {
+            Real::INFINITY
+        } else {
+            (d0.abs() / d1.abs()).ln() / ratio.ln()
+        };
+        if !(PLAUSIBLE_ORDER.0..=PLAUSIBLE_ORDER.1).contains(&p) {
+            let (lo, hi) = PLAUSIBLE_ORDER;
+            return Extrapolation::none(
+                format!(
+                    "not estimated (observed order {p:.2} from {values} is outside {lo}–{hi}, the orders the scheme can show)"
+                ),
+                &format!("no estimate: observed order {p:.2} is outside {lo}–{hi}"),
+            );
+        }
+        said = format!("observed order {p:.2}");
     }
-    (
-        f[n - 1] + d1 / (ratio.powf(p) - 1.0),
-        format!("Richardson extrapolation, {said}"),
-    )
+    Extrapolation {
+        limit: f[n - 1] + d1 / (ratio.powf(p) - 1.0),
+        how: format!("Richardson extrapolation, {said}"),
+        short: format!("Richardson, {said}"),
+    }
 }
 
 /// Per run, the relative error of each headline result, and how it was estimated.
@@ -325,7 +418,7 @@ fn estimate(
     spacings: &[Real],
     runs: &[Summary],
     reference: Option<&ReferenceConfig>,
-) -> (Vec<Vec<Real>>, Vec<String>) {
+) -> (Vec<Vec<Real>>, Vec<Extrapolation>) {
     let values: Vec<Vec<Real>> = runs
         .iter()
         .map(|s| headline(s).into_iter().map(|r| r.1).collect())
@@ -341,15 +434,19 @@ fn estimate(
             _ => None,
         });
         let f: Vec<Real> = values.iter().map(|v| v[r]).collect();
-        let (target, method) = if let Some(v) = given {
-            (v, format!("against the scenario's reference {v}"))
+        let e = if let Some(v) = given {
+            Extrapolation {
+                limit: v,
+                how: format!("against the scenario's reference {v}"),
+                short: format!("against the reference {v}"),
+            }
         } else {
             richardson(spacings, &f)
         };
         for k in 0..n {
-            errors[k][r] = ((f[k] - target) / target).abs();
+            errors[k][r] = ((f[k] - e.limit) / e.limit).abs();
         }
-        how.push(method);
+        how.push(e);
     }
     (errors, how)
 }
@@ -418,7 +515,7 @@ fn write_md(
         scenario.display()
     );
     for m in &c.methods {
-        let _ = writeln!(md, "- {m}");
+        let _ = writeln!(md, "- {}: {}: {}", m.option, m.result, m.how);
     }
     if !c.chosen.is_empty() {
         md.push_str("\nCoarsest spacing within the tolerance:\n\n");
@@ -438,60 +535,156 @@ fn write_md(
     Ok(())
 }
 
-/// The chart of estimated error against wall time, with the earlier studies dashed.
+/// Δx as a point's label: in mm below 0.1 m, three significant digits.
+fn dx_label(dx: Real) -> String {
+    let (v, unit) = if dx < 0.1 {
+        (dx * 1e3, "mm")
+    } else {
+        (dx, "m")
+    };
+    let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    let t = format!("{v:.digits$}");
+    let t = if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    };
+    format!("{t} {unit}")
+}
+
+/// The chart: one panel per headline result that any run has, estimated error (%) against
+/// wall time (s) on logarithmic axes, one series per option (the earlier studies dashed),
+/// each point labelled with its Δx; the tolerance drawn and, per option, the coarsest spacing
+/// within it ringed; under each panel, how each option's error was estimated or why not.
 fn write_chart(
     c: &Convergence,
     earlier: &[(String, Table)],
     dir: &Path,
 ) -> Result<(), ConvergeError> {
-    // Chart: log10 error against log10 wall time, one series per option and result.
-    let mut chart = Chart::new(
-        "Estimated error against cost",
-        "log10 wall time of the run (s)",
-        "log10 estimated relative error",
+    let mut figure = Figure::new("Estimated discretisation error against the cost of the run");
+    if let Some(tol) = c.tolerance {
+        figure.ring_label = format!("coarsest spacing within {}", percent(tol));
+    }
+    let mut options: Vec<&str> = c.levels.iter().map(|l| l.option.as_str()).collect();
+    options.dedup();
+    for (r, (name, (title, unit))) in RESULTS.iter().zip(TITLES).enumerate() {
+        if c.levels.iter().all(|l| !l.results[r].1.is_finite()) {
+            continue;
+        }
+        let mut panel = Panel::new(title, "wall time of the run (s)", "estimated error (%)");
+        (panel.log_x, panel.log_y) = (true, true);
+        if let Some(tol) = c.tolerance {
+            panel
+                .levels
+                .push((100.0 * tol, format!("tolerance {}", percent(tol))));
+        }
+        for o in &options {
+            let runs: Vec<&Level> = c.levels.iter().filter(|l| l.option == *o).collect();
+            let spacings: Vec<Real> = runs.iter().map(|l| l.dx).collect();
+            let rows: Vec<&[Real]> = runs.iter().map(|l| l.errors.as_slice()).collect();
+            let pick = c.tolerance.and_then(|t| coarsest(&spacings, &rows, r, t));
+            let points: Vec<Mark> = runs
+                .iter()
+                .filter(|l| l.errors[r] > 0.0 && l.errors[r].is_finite())
+                .map(|l| Mark {
+                    x: l.wall_time_s.max(1e-6),
+                    y: 100.0 * l.errors[r],
+                    label: dx_label(l.dx),
+                    ringed: pick == Some(l.dx),
+                })
+                .collect();
+            panel.series.push(PanelSeries {
+                name: o.to_string(),
+                style: Style::Line,
+                points,
+            });
+            if let Some(m) = c
+                .methods
+                .iter()
+                .find(|m| m.option == *o && m.result == *name)
+            {
+                panel.notes.push(format!("{o}: {}", m.short));
+            }
+        }
+        for (label, table) in earlier {
+            let (Some(k), wall) = (table.column("option"), table.numbers("wall_time_s")) else {
+                continue;
+            };
+            let errors = table.numbers(&format!("error_{name}"));
+            let dx = table.numbers("dx_m");
+            let mut previous: Vec<&str> = table.rows.iter().map(|r| r[k].as_str()).collect();
+            previous.dedup();
+            for o in previous {
+                let points: Vec<Mark> = table
+                    .rows
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, row)| {
+                        row[k] == o && errors.get(*i).is_some_and(|e| *e > 0.0 && e.is_finite())
+                    })
+                    .map(|(i, _)| Mark {
+                        x: wall.get(i).copied().unwrap_or(Real::NAN).max(1e-6),
+                        y: 100.0 * errors[i],
+                        label: dx.get(i).map_or(String::new(), |d| dx_label(*d)),
+                        ringed: false,
+                    })
+                    .collect();
+                panel.series.push(PanelSeries {
+                    name: format!("{label}: {}", o.trim_matches('"')),
+                    style: Style::Dashed,
+                    points,
+                });
+            }
+        }
+        if panel.series.iter().all(|s| s.points.is_empty()) {
+            panel = values_panel(c, r, title, unit, panel.notes);
+        }
+        figure.panels.push(panel);
+    }
+    figure.write(&dir.join("convergence"))?;
+    Ok(())
+}
+
+/// Where no option has an error estimate for result `r`: the result itself against wall time,
+/// so that the reader sees how it moves (oscillates, drifts) as Δx shrinks.
+fn values_panel(c: &Convergence, r: usize, title: &str, unit: &str, notes: Vec<String>) -> Panel {
+    let mut panel = Panel::new(
+        format!("{title}: no error estimate, the values"),
+        "wall time of the run (s)",
+        format!(
+            "{} ({unit})",
+            title.split(" (").next().unwrap_or(title).to_lowercase()
+        ),
     );
+    panel.log_x = true;
+    panel.notes = notes;
     let mut options: Vec<&str> = c.levels.iter().map(|l| l.option.as_str()).collect();
     options.dedup();
     for o in options {
-        for (r, name) in RESULTS.iter().enumerate() {
-            let pts: Vec<(Real, Real)> = c
-                .levels
-                .iter()
-                .filter(|l| l.option == o && l.errors[r] > 0.0 && l.errors[r].is_finite())
-                .map(|l| (l.wall_time_s.max(1e-6).log10(), l.errors[r].log10()))
-                .collect();
-            if pts.len() >= 2 {
-                chart.series.push(Series::line(format!("{o}: {name}"), pts));
-            }
-        }
+        let points = c
+            .levels
+            .iter()
+            .filter(|l| l.option == o && l.results[r].1.is_finite())
+            .map(|l| Mark {
+                x: l.wall_time_s.max(1e-6),
+                y: l.results[r].1,
+                label: dx_label(l.dx),
+                ringed: false,
+            })
+            .collect();
+        panel.series.push(PanelSeries {
+            name: o.to_string(),
+            style: Style::Line,
+            points,
+        });
     }
-    for (label, table) in earlier {
-        let (Some(k), wall) = (table.column("option"), table.numbers("wall_time_s")) else {
-            continue;
-        };
-        let mut options: Vec<&str> = table.rows.iter().map(|r| r[k].as_str()).collect();
-        options.dedup();
-        for o in options {
-            for name in RESULTS {
-                let errors = table.numbers(&format!("error_{name}"));
-                let pts: Vec<(Real, Real)> = table
-                    .rows
-                    .iter()
-                    .zip(wall.iter().zip(&errors))
-                    .filter(|(r, (_, e))| r[k] == o && **e > 0.0 && e.is_finite())
-                    .map(|(_, (w, e))| (w.max(1e-6).log10(), e.log10()))
-                    .collect();
-                if pts.len() >= 2 {
-                    let o = o.trim_matches('"');
-                    chart
-                        .series
-                        .push(Series::dashed(format!("{label}: {o}: {name}"), pts));
-                }
-            }
-        }
-    }
-    chart.write(&dir.join("convergence"))?;
-    Ok(())
+    panel
+}
+
+/// A relative tolerance in percent, as few digits as it needs.
+fn percent(tol: Real) -> String {
+    let t = format!("{:.3}", 100.0 * tol);
+    format!("{} %", t.trim_end_matches('0').trim_end_matches('.'))
 }
 
 #[cfg(test)]
@@ -500,9 +693,9 @@ mod tests {
 
     #[test]
     fn richardson_gives_no_estimate_for_an_oscillating_sequence() {
-        let (limit, how) = richardson(&[0.008, 0.004, 0.002], &[3449.0, 5833.0, 4616.0]);
-        assert!(limit.is_nan(), "{limit}: {how}");
-        assert!(how.contains("oscillate"), "{how}");
+        let e = richardson(&[0.008, 0.004, 0.002], &[3449.0, 5833.0, 4616.0]);
+        assert!(e.limit.is_nan(), "{e:?}");
+        assert!(e.how.contains("oscillate") && e.short.starts_with("not converging"));
     }
 
     #[test]
@@ -510,8 +703,44 @@ mod tests {
         // f = 2 + 0.3 Δx^1.5 at Δx = 4, 2, 1 (ratio 2).
         let dx = [4.0, 2.0, 1.0];
         let f: Vec<Real> = dx.iter().map(|d: &Real| 2.0 + 0.3 * d.powf(1.5)).collect();
-        let (limit, how) = richardson(&dx, &f);
-        assert!((limit - 2.0).abs() < 1e-12, "{limit}");
-        assert!(how.contains("observed order 1.50"), "{how}");
+        let e = richardson(&dx, &f);
+        assert!((e.limit - 2.0).abs() < 1e-12, "{e:?}");
+        assert!(e.how.contains("observed order 1.50"), "{e:?}");
+    }
+
+    #[test]
+    fn richardson_gives_no_estimate_from_an_order_the_scheme_cannot_have() {
+        // Order 4.7 (the old chart's 10⁻⁸ errors came from such a fit), and differences that
+        // grow: neither is the discretisation error shrinking.
+        let dx = [4.0, 2.0, 1.0];
+        let f: Vec<Real> = dx.iter().map(|d: &Real| 2.0 + 0.3 * d.powf(4.7)).collect();
+        let e = richardson(&dx, &f);
+        assert!(
+            e.limit.is_nan() && e.short.contains("observed order 4.70"),
+            "{e:?}"
+        );
+        let e = richardson(&dx, &[1.0, 1.1, 1.3]);
+        assert!(
+            e.limit.is_nan() && e.short.contains("do not shrink"),
+            "{e:?}"
+        );
+        // Orders just inside PLAUSIBLE_ORDER are used, those just outside are not.
+        for (p, used) in [(0.4, false), (0.6, true), (2.4, true), (2.6, false)] {
+            let f: Vec<Real> = dx.iter().map(|d: &Real| 2.0 + 0.3 * d.powf(p)).collect();
+            let e = richardson(&dx, &f);
+            assert_eq!(e.limit.is_finite(), used, "p = {p}: {e:?}");
+            if used {
+                assert!((e.limit - 2.0).abs() < 1e-9, "p = {p}: {e:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_point_s_spacing_reads_in_millimetres() {
+        assert_eq!(dx_label(0.0021213), "2.12 mm");
+        assert_eq!(dx_label(0.0015), "1.5 mm");
+        assert_eq!(dx_label(0.006), "6 mm");
+        assert_eq!(dx_label(0.02), "20 mm");
+        assert_eq!(dx_label(0.5), "0.5 m");
     }
 }

@@ -831,10 +831,12 @@ fn converge_runs_each_spacing_and_option_and_charts_error_against_cost() {
     let md = std::fs::read_to_string(conv.join("convergence.md")).unwrap();
     assert!(md.contains("Richardson extrapolation, order 1 assumed (two runs)"));
     assert!(md.contains("Coarsest spacing within the tolerance"));
-    assert_eq!(
-        png_size(&std::fs::read(conv.join("convergence.png")).unwrap()),
-        (960, 540)
-    );
+    // One panel per result the scene has (runout and speed: no structure), two to a row,
+    // and the legend below: the figure is as tall as it needs.
+    let (width, height) = png_size(&std::fs::read(conv.join("convergence.png")).unwrap());
+    assert!(width == 1200 && height > 400, "{width} × {height}");
+    let svg = std::fs::read_to_string(conv.join("convergence.svg")).unwrap();
+    assert!(svg.contains("<path"), "text as paths");
     // A malformed option, or one the scenario does not take (read as `talus run --set` reads
     // its keys), is named before any run.
     for (option, says) in [
@@ -891,6 +893,49 @@ fn converge_before_and_validate_case_name_their_bad_input() {
     );
     let md = std::fs::read_to_string(dir.path().join("second/convergence.md")).unwrap();
     assert!(md.contains("- earlier: `first/convergence.csv`"), "{md}");
+    // `--reuse` reads the completed runs of the same resolved scenario instead of running
+    // them: their summaries (wall times included) and the study's table stay byte for byte;
+    // a run of another spacing is run.
+    let summary = |d: &str| std::fs::read(dir.path().join(d).join("summary.json")).unwrap();
+    let before = summary("first/option0_dx0.010000");
+    let table = std::fs::read(dir.path().join("first/convergence.csv")).unwrap();
+    let out = talus(
+        &[
+            "converge",
+            "tiny.toml",
+            "--dx",
+            "0.02,0.01",
+            "--reuse",
+            "-o",
+            "first",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success());
+    assert_eq!(summary("first/option0_dx0.010000"), before);
+    assert_eq!(
+        std::fs::read(dir.path().join("first/convergence.csv")).unwrap(),
+        table
+    );
+    let out = talus(
+        &[
+            "converge",
+            "tiny.toml",
+            "--dx",
+            "0.015,0.01",
+            "--reuse",
+            "-o",
+            "first",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success());
+    assert_eq!(summary("first/option0_dx0.010000"), before);
+    assert!(
+        dir.path()
+            .join("first/option0_dx0.015000/summary.json")
+            .exists()
+    );
     let out = talus(
         &[
             "converge",

@@ -36,6 +36,11 @@ pub struct ConvergeArgs {
     /// Output directory. Default: runs/<scenario file name without its extension>-converge.
     #[arg(short, long)]
     pub out: Option<PathBuf>,
+    /// Read each run whose folder already holds a completed run of the same resolved
+    /// scenario (same options, spacing and input files) instead of running it again: a study
+    /// that stopped goes on where it was, and one already made is tabulated and drawn anew.
+    #[arg(long)]
+    pub reuse: bool,
     /// Worker threads of each run; 0 uses all cores.
     #[arg(long, default_value_t = 0, value_parser = super::threads)]
     pub threads: usize,
@@ -74,6 +79,7 @@ pub fn converge(args: ConvergeArgs) -> Result<(), CliError> {
         &args.before,
         &dir,
         args.threads,
+        args.reuse,
         &mut progress,
     )?;
     say_study(&c);
@@ -106,7 +112,13 @@ fn results(l: &Level) -> String {
         .iter()
         .zip(&l.errors)
         .filter(|(r, _)| r.1.is_finite())
-        .map(|(r, e)| format!("{} = {:.4} (error {:.2} %)", r.0, r.1, 100.0 * e))
+        .map(|(r, e)| {
+            if e.is_finite() {
+                format!("{} = {:.4} (error {:.2} %)", r.0, r.1, 100.0 * e)
+            } else {
+                format!("{} = {:.4} (no error estimate)", r.0, r.1)
+            }
+        })
         .collect::<Vec<_>>()
         .join(", ")
 }

@@ -153,6 +153,19 @@ pub fn run_into_own_folder(
     run_scene(scene, &options, &mut |_, _| {})
 }
 
+/// The summary of a completed run in `dir` made from the same resolved scenario as `scene`
+/// would be (the same scenario, overrides and input files, byte for byte); `None` when there
+/// is none, it did not complete, or anything differs.
+pub fn finished_run(scene: &Scene, dir: &Path) -> Option<Summary> {
+    let on_disk = std::fs::read_to_string(dir.join(crate::output::resolved::FILE)).ok()?;
+    let now = Resolved::new(&scene.scenario, origin(scene), dir).ok()?;
+    if on_disk != now.text {
+        return None;
+    }
+    let summary = crate::output::report::read_summary(&dir.join("summary.json")).ok()?;
+    matches!(summary.status, Status::Completed).then_some(summary)
+}
+
 /// Runs `scene`, calling `progress(t, t_end)` now and then.
 pub fn run_scene(
     scene: Scene,

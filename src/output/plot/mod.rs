@@ -9,10 +9,14 @@ use std::sync::Arc;
 use super::OutputError;
 use crate::math::Real;
 
+pub mod panels;
+
+pub use panels::{Figure, Mark, Panel, PanelSeries};
+
 /// The shipped font.
-const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+const FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 /// Its family name, as the SVG names it.
-const FAMILY: &str = "DejaVu Sans";
+pub(crate) const FAMILY: &str = "DejaVu Sans";
 
 /// Width of every chart (px).
 pub const WIDTH: u32 = 960;
@@ -20,7 +24,7 @@ pub const WIDTH: u32 = 960;
 pub const HEIGHT: u32 = 540;
 
 /// Colours of successive series (Okabe–Ito, readable by colour-blind readers).
-const PALETTE: [&str; 7] = [
+pub(crate) const PALETTE: [&str; 7] = [
     "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000",
 ];
 
@@ -334,7 +338,7 @@ impl Frame {
     }
 }
 
-fn dash(style: Style) -> &'static str {
+pub(crate) fn dash(style: Style) -> &'static str {
     if style == Style::Dashed {
         r#" stroke-dasharray="8 5""#
     } else {
@@ -399,7 +403,7 @@ fn draw_legend(s: &mut String, f: &Frame, legend: &[Entry]) {
 }
 
 /// Parses `svg` with the shipped font only; returns the SVG with its text as paths, and PNG
-/// bytes.
+/// bytes at the SVG's own size.
 pub fn render(svg: &str, stem: &Path) -> Result<(String, Vec<u8>), OutputError> {
     let fail = |message: String| OutputError {
         path: stem.with_extension("png"),
@@ -413,7 +417,8 @@ pub fn render(svg: &str, stem: &Path) -> Result<(String, Vec<u8>), OutputError> 
         ..Default::default()
     };
     let tree = resvg::usvg::Tree::from_str(svg, &opt).map_err(|e| fail(e.to_string()))?;
-    let mut pixmap = resvg::tiny_skia::Pixmap::new(WIDTH, HEIGHT)
+    let size = tree.size().to_int_size();
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height())
         .ok_or_else(|| fail("cannot allocate the image".into()))?;
     resvg::render(
         &tree,
@@ -425,7 +430,7 @@ pub fn render(svg: &str, stem: &Path) -> Result<(String, Vec<u8>), OutputError> 
     Ok((flat, png))
 }
 
-fn range(v: &[Real]) -> (Real, Real) {
+pub(crate) fn range(v: &[Real]) -> (Real, Real) {
     let lo = v.iter().copied().fold(Real::INFINITY, Real::min);
     let hi = v.iter().copied().fold(Real::NEG_INFINITY, Real::max);
     if !lo.is_finite() || !hi.is_finite() {
@@ -439,7 +444,7 @@ fn range(v: &[Real]) -> (Real, Real) {
 }
 
 /// Round tick positions covering [a, b]: steps of 1, 2 or 5 × 10ⁿ, about six ticks.
-fn ticks(a: Real, b: Real) -> Vec<Real> {
+pub(crate) fn ticks(a: Real, b: Real) -> Vec<Real> {
     let raw = (b - a) / 6.0;
     let mag = 10f64.powf(raw.log10().floor());
     let step = [1.0, 2.0, 5.0, 10.0]
@@ -452,7 +457,7 @@ fn ticks(a: Real, b: Real) -> Vec<Real> {
     (first..=last).map(|k| k as Real * step).collect()
 }
 
-fn tick_label(v: Real) -> String {
+pub(crate) fn tick_label(v: Real) -> String {
     if v == 0.0 {
         return "0".into();
     }
@@ -489,7 +494,7 @@ fn colour_map(f: Real) -> String {
     format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
 }
 
-fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
