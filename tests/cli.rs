@@ -122,15 +122,19 @@ fn tiny_run_writes_every_output_with_its_definitions() {
             .split('"')
             .next()
             .unwrap();
-        let vtp = std::fs::read_to_string(run.join(file)).unwrap();
-        assert!(vtp.contains(&format!("NumberOfPoints=\"{n}\"")));
-        for name in ["velocity", "density", "pressure", "viscosity", "id"] {
-            assert!(
-                vtp.contains(&format!("Name=\"{name}\"")),
-                "{file} lacks {name}"
-            );
-        }
-        assert!(vtp.trim_end().ends_with("</VTKFile>"));
+        let vtp = std::fs::read(run.join(file)).unwrap();
+        let names = [
+            "velocity",
+            "density",
+            "pressure",
+            "viscosity",
+            "id",
+            "speed",
+        ];
+        let data = talus::output::vtk::read_vtp(&vtp, &names).unwrap();
+        assert_eq!(data.points.len() as u64, n, "{file}");
+        assert_eq!(data.arrays.len(), names.len(), "{file}");
+        assert!(vtp.ends_with(b"</VTKFile>\n"));
     }
 }
 

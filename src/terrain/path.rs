@@ -207,6 +207,8 @@ fn parse_geojson(text: &str, origin: &str) -> Result<FlowPath, TerrainError> {
         line: 0,
         message,
     };
+    // serde_json first, for the line of a syntax error and the (pre-2016) `crs` member; then
+    // the GeoJSON structure through the geojson crate.
     let v: serde_json::Value = serde_json::from_str(text).map_err(|e| TerrainError::Csv {
         origin: origin.into(),
         line: e.line() as u64,
@@ -217,37 +219,82 @@ fn parse_geojson(text: &str, origin: &str) -> Result<FlowPath, TerrainError> {
         .and_then(|n| n.as_str())
         .and_then(|n| n.rsplit(':').next())
         .and_then(|c| c.parse::<u32>().ok());
-    fn line_of(g: &serde_json::Value) -> Option<&Vec<serde_json::Value>> {
-        (g.get("type")?.as_str()? == "LineString").then(|| g.get("coordinates")?.as_array())?
-    }
-    let coords = match v.get("type").and_then(|t| t.as_str()) {
-        Some("LineString") => line_of(&v),
-        Some("Feature") => v.get("geometry").and_then(line_of),
-        Some("FeatureCollection") => v
-            .get("features")
-            .and_then(|f| f.as_array())
-            .and_then(|fs| fs.iter().find_map(|f| f.get("geometry").and_then(line_of))),
-        _ => None,
-    }
-    .ok_or_else(|| {
-        err("expected a LineString, a Feature holding one, or a FeatureCollection with one".into())
-    })?;
+    let geometries: Vec<geojson::Geometry> = match serde_json::from_value(v) {
+        Ok(geojson::GeoJson::Geometry(g)) => vec![g],
+        Ok(geojson::GeoJson::Feature(f)) => f.geometry.into_iter().collect(),
+        Ok(geojson::GeoJson::FeatureCollection(fc)) => {
+            fc.features.into_iter().filter_map(|f| f.geometry).collect()
+        }
+        Err(e) => return Err(err(format!("not GeoJSON: {e}"))),
+    };
+    let coords = geometries
+        .into_iter()
+        .find_map(|g| match g.value {
+            geojson::GeometryValue::LineString { coordinates } => Some(coordinates),
+            _ => None,
+        })
+        .ok_or_else(|| {
+            err(
+                "expected a LineString, a Feature holding one, or a FeatureCollection with one"
+                    .into(),
+            )
+        })?;
     let mut vertices = Vec::new();
     for (k, c) in coords.iter().enumerate() {
-        let xy = c
-            .as_array()
-            .filter(|a| a.len() >= 2)
-            .and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?)));
-        vertices.push(xy.ok_or_else(|| {
-            err(format!(
-                "LineString vertex {} is not a pair of numbers: {c}",
-                k + 1
-            ))
-        })?);
+        match c.as_slice() {
+            [x, y, ..] if x.is_finite() && y.is_finite() => vertices.push((*x, *y)),
+            other => {
+                return Err(err(format!(
+                    "LineString vertex {} is not a pair of finite numbers: {other:?}",
+                    k + 1
+                )));
+            }
+        }
     }
     Ok(FlowPath {
         vertices,
         epsg,
         origin: origin.into(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_geojson_path_gives_its_first_line_string_and_its_crs() {
+        let text = r#"{"type": "FeatureCollection",
+            "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::31287"}},
+            "features": [
+              {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon",
+                "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 0]]]}},
+              {"type": "Feature", "properties": {"name": "path"}, "geometry":
+                {"type": "LineString", "coordinates": [[10.5, 20.0, 3.0], [11.5, 19.0]]}}
+            ]}"#;
+        let p = parse_geojson(text, "p.geojson").unwrap();
+        assert_eq!(p.vertices, vec![(10.5, 20.0), (11.5, 19.0)]);
+        assert_eq!(p.epsg, Some(31287));
+        let bare = r#"{"type": "LineString", "coordinates": [[0, 0], [3, 4]]}"#;
+        assert_eq!(parse_geojson(bare, "b").unwrap().epsg, None);
+    }
+
+    #[test]
+    fn a_geojson_without_a_line_string_or_with_a_bad_vertex_is_named() {
+        let polygon = r#"{"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 0]]]}"#;
+        let e = parse_geojson(polygon, "poly.geojson")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("poly.geojson") && e.contains("expected a LineString"),
+            "{e}"
+        );
+        let short = r#"{"type": "LineString", "coordinates": [[0, 0], [3]]}"#;
+        let e = parse_geojson(short, "s.geojson").unwrap_err().to_string();
+        assert!(e.contains("s.geojson") && e.contains("vertex 2"), "{e}");
+        let e = parse_geojson("{\n\"type\": ", "j.geojson")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("j.geojson") && e.contains("line 2"), "{e}");
+    }
 }

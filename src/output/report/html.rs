@@ -356,7 +356,7 @@ fn inputs(h: &mut String, summary: &Summary, resolved: &str) {
         for p in path {
             v = v.and_then(|v| v.get(*p));
         }
-        v.map_or("–".to_string(), |v| v.to_string())
+        v.map_or("–".to_string(), toml_text)
     };
     let _ = writeln!(h, "<table>");
     for (what, value) in [
@@ -564,6 +564,26 @@ pub(crate) fn num(x: Real) -> String {
     }
 }
 
+/// A scenario value as TOML text with its reals in engineering form (`num`): the report
+/// shows 1.732, the resolved scenario beside it keeps every digit.
+fn toml_text(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Float(x) => num(*x),
+        toml::Value::Array(a) => {
+            let items: Vec<String> = a.iter().map(toml_text).collect();
+            format!("[{}]", items.join(", "))
+        }
+        toml::Value::Table(t) => {
+            let items: Vec<String> = t
+                .iter()
+                .map(|(k, v)| format!("{k} = {}", toml_text(v)))
+                .collect();
+            format!("{{ {} }}", items.join(", "))
+        }
+        other => other.to_string(),
+    }
+}
+
 /// Text escaped for HTML.
 pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -624,6 +644,19 @@ mod tests {
         ] {
             assert_eq!(super::num(x), shown, "{x}");
         }
+    }
+
+    #[test]
+    fn scenario_values_show_their_reals_in_engineering_form() {
+        let v: toml::Value = toml::from_str(
+            "points = [[0.0, 0.9999999999999999], [1.7320508075688774, 0.0]]\nbed = { kind = \"coulomb\", angle = 27.0, n = 3 }",
+        )
+        .unwrap();
+        assert_eq!(super::toml_text(&v["points"]), "[[0, 1], [1.732, 0]]");
+        assert_eq!(
+            super::toml_text(&v["bed"]),
+            "{ angle = 27, kind = \"coulomb\", n = 3 }"
+        );
     }
 
     #[test]

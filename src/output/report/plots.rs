@@ -34,6 +34,7 @@ pub(super) struct Tables {
     pub profiles: Option<Table>,
     pub envelopes: Option<Table>,
     pub face: Option<Table>,
+    pub crest: Option<Table>,
 }
 
 impl Tables {
@@ -48,6 +49,7 @@ impl Tables {
             profiles: read("velocity_profiles.csv")?,
             envelopes: read("envelopes.csv")?,
             face: read("face_pressure.csv")?,
+            crest: read("crest.csv")?,
         })
     }
 }
@@ -71,6 +73,9 @@ pub(super) fn plots(
     }
     if let Some(face) = &tables.face {
         plots.push(face_plot(face, structures));
+    }
+    if let Some(crest) = &tables.crest {
+        plots.extend(crest_plots(crest, structures));
     }
     if let Some(dead) = &tables.dead {
         plots.push(dead_zone_plot(dead, structures));
@@ -220,6 +225,59 @@ fn face_plot(face: &Table, structures: &[StructureSummary]) -> Plot {
         "Pressure distribution over each structure's face at its peak normal force",
         c,
     )
+}
+
+/// Each structure's run-up against its height, and the mass past its crest, over time.
+fn crest_plots(crest: &Table, structures: &[StructureSummary]) -> [Plot; 2] {
+    let mut r = Chart::new(
+        "Run-up at each structure over time",
+        "time t (s)",
+        "run-up above the foot of the face (m)",
+    );
+    let mut m = Chart::new(
+        "Mass past each structure's crest over time",
+        "time t (s)",
+        "mass past the crest (kg per m of width)",
+    );
+    let times = crest.numbers("t_s");
+    let (t0, t1) = (
+        times.first().copied().unwrap_or(0.0),
+        times.last().copied().unwrap_or(1.0),
+    );
+    for (k, name) in owner_names(crest).iter().enumerate() {
+        let w = k + 1;
+        r.series.push(Series::line(
+            name.clone(),
+            crest.pairs("t_s", &format!("w{w}_run_up_m")),
+        ));
+        m.series.push(Series::line(
+            name.clone(),
+            crest.pairs("t_s", &format!("w{w}_mass_beyond_crest_kg_per_m")),
+        ));
+        let height = structures
+            .iter()
+            .find(|s| s.name == *name)
+            .and_then(|s| s.assessment.as_ref())
+            .map(|a| a.height_m);
+        if let Some(h) = height {
+            r.series.push(Series::dashed(
+                format!("{name}: crest, {h} m"),
+                vec![(t0, h), (t1, h)],
+            ));
+        }
+    }
+    [
+        Plot::new(
+            "crest_run_up",
+            "Run-up at each structure against time, its crest dashed (crest.csv)",
+            r,
+        ),
+        Plot::new(
+            "crest_mass",
+            "Mass past each structure's crest against time (crest.csv)",
+            m,
+        ),
+    ]
 }
 
 /// Each structure's dead-zone length over time.

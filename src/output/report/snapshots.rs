@@ -66,63 +66,19 @@ pub(super) fn chosen(all: &[(Real, String)], n: usize) -> Vec<(Real, String)> {
         .collect()
 }
 
-/// Which data array of a `.vtp` the lines belong to.
-#[derive(Clone, Copy, PartialEq)]
-enum Block {
-    Points,
-    Speed,
-}
-
-/// Reads a talus `.vtp` snapshot.
+/// Reads a talus `.vtp` snapshot: positions and speeds.
 pub(super) fn read_snapshot(path: &Path) -> Result<Snapshot, ReportError> {
-    let text = read_text(path)?;
-    let bad = |line: usize, message: &str| ReportError::Malformed {
+    let bytes = std::fs::read(path).map_err(|e| ReportError::Read {
         path: path.to_path_buf(),
-        line,
-        message: message.to_string(),
-    };
-    let mut points = Vec::new();
-    let mut speed = Vec::new();
-    let mut block: Option<Block> = None;
-    for (k, line) in text.lines().enumerate() {
-        let l = line.trim();
-        if l.starts_with("<DataArray") {
-            block = if l.contains("NumberOfComponents=\"3\"") && !l.contains("Name=") {
-                Some(Block::Points)
-            } else if l.contains("Name=\"speed\"") {
-                Some(Block::Speed)
-            } else {
-                None
-            };
-            continue;
+        message: e.to_string(),
+    })?;
+    let mut data = crate::output::vtk::read_vtp(&bytes, &["speed"]).map_err(|message| {
+        ReportError::Malformed {
+            path: path.to_path_buf(),
+            line: 0,
+            message,
         }
-        if l.starts_with("</DataArray") {
-            block = None;
-            continue;
-        }
-        match block {
-            Some(Block::Points) => {
-                let v: Vec<Real> = l
-                    .split_whitespace()
-                    .filter_map(|c| c.parse().ok())
-                    .collect();
-                if v.len() != 3 {
-                    return Err(bad(k + 1, "expected a point `s 0 z`"));
-                }
-                points.push((v[0], v[2]));
-            }
-            Some(Block::Speed) => speed.push(
-                l.parse()
-                    .map_err(|_| bad(k + 1, "expected a speed in m/s"))?,
-            ),
-            None => {}
-        }
-    }
-    if points.len() != speed.len() {
-        return Err(bad(
-            0,
-            "the number of speeds differs from the number of points",
-        ));
-    }
-    Ok((points, speed))
+    })?;
+    let speed = data.arrays.pop().map(|a| a.1).unwrap_or_default();
+    Ok((data.points, speed))
 }
