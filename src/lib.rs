@@ -18,6 +18,8 @@
 //!   state (Eq. 15), rheologies behind one trait (Eqs. 9–12), wall forces (Eqs. 16, 21), time
 //!   step, the inflow buffer, and the solver split by the stages of a step (`sph::solver`:
 //!   cell list, velocity-gradient pass, force pass (Eqs. 4–8), integration, guards).
+//! - [`depth_averaged`]: the depth-averaged SPH model along the bed's arc length
+//!   (Savage–Hutter with Coulomb or Voellmy basal friction), for the long approach.
 //! - [`measure`]: what is read off the particles (front, speeds, energy, mass balance, loads on
 //!   structures, the approaching flow at a probe, dead zones, velocity profiles). It never
 //!   changes the solver.
@@ -51,6 +53,7 @@
 pub mod bench;
 pub mod compare;
 pub mod converge;
+pub mod depth_averaged;
 pub mod math;
 pub mod measure;
 pub mod output;

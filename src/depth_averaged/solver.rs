@@ -1,0 +1,426 @@
+//! The thickness-integrated SPH step along the bed.
+//!
+//! Each particle i sits at arc length ξᵢ on the bed, moves along it at uᵢ and carries the mass
+//! mᵢ per metre of width (kg/m). Its areal density and depth are kernel sums
+//!
+//!   σᵢ = Σⱼ mⱼ W(ξᵢ − ξⱼ, ℓᵢ)   (kg/m²),   hᵢ = σᵢ/ρ,
+//!
+//! with a smoothing length that follows the particle spacing, ℓᵢ = η mᵢ/σᵢ. The Savage–Hutter
+//! momentum balance along the bed (Savage & Hutter 1991; with the curvature of Gray, Wieland &
+//! Hutter 1999),
+//!
+//!   du/dt = g sin θ − (1/(ρh)) ∂(½ k ρ g cos θ h²)/∂ξ − τ_b/(ρh),
+//!   σₙ = ρ h (g cos θ − u² dθ/dξ),
+//!
+//! is the 1D SPH equation of a barotropic fluid with P = ½ k g cos θ σ²/ρ (N/m):
+//!
+//!   duᵢ/dt = g sin θᵢ − Σⱼ mⱼ (Pᵢ/σᵢ² + Pⱼ/σⱼ² + Πᵢⱼ) ∂W(ξᵢ − ξⱼ, ℓᵢⱼ)/∂ξᵢ,
+//!
+//! ℓᵢⱼ = ½(ℓᵢ + ℓⱼ) and Πᵢⱼ Monaghan's artificial viscosity, so that momentum is exchanged in
+//! equal and opposite pairs. The basal shear is applied after the explicit part, implicitly:
+//! the velocity-squared part of Voellmy as u ← u/(1 + Δt (g/ξ)|u|/h), the dry part as a
+//! deceleration that can stop a particle but never reverse it (a particle at rest stays at
+//! rest while the driving force is below the friction), so that neither sets the step. The
+//! step is Δt = C min ℓᵢ/(|uᵢ| + cᵢ), cᵢ = √(k g cos θ hᵢ): no sound speed.
+//!
+//! Every sum is a gather over the particles in arc-length order, so a step gives the same bits
+//! at any number of threads.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::bed::Bed;
+use super::friction::BasalFriction;
+use crate::math::Real;
+
+/// Tuning of the depth-averaged model, each with its unit and default.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    /// Bulk density ρ of the flowing material (kg/m³). Default 300 (dense snow).
+    pub density: Real,
+    /// Earth-pressure coefficient k of the depth-integrated pressure ½ k ρ g cos θ h²
+    /// (dimensionless). Default 1, the isotropic (hydrostatic) value AvaFrame uses.
+    pub earth_pressure: Real,
+    /// Gravity g (m/s²). Default 9.81.
+    pub gravity: Real,
+    /// Smoothing length over particle spacing, η = ℓ/(m/σ) (dimensionless). Default 1.5 (the
+    /// kernel's support 2ℓ spans six particles).
+    pub h_factor: Real,
+    /// Largest smoothing length over the initial spacing (dimensionless): where particles
+    /// scatter (a thinning front) ℓ stops growing here. Default 50.
+    pub max_smoothing_ratio: Real,
+    /// Courant number C of the step Δt = C min ℓ/(|u| + c) (dimensionless). Default 0.4.
+    pub courant: Real,
+    /// Monaghan's artificial viscosity α (dimensionless), which spreads a shock (a surge
+    /// meeting a deposit) over a few smoothing lengths. Default 0.5.
+    pub artificial_viscosity: Real,
+    /// Add the bed curvature's centrifugal part −u² dθ/dξ to the normal stress. Default true.
+    pub curvature: bool,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            density: 300.0,
+            earth_pressure: 1.0,
+            gravity: 9.81,
+            h_factor: 1.5,
+            max_smoothing_ratio: 50.0,
+            courant: 0.4,
+            artificial_viscosity: 0.5,
+            curvature: true,
+        }
+    }
+}
+
+/// The 1D Wendland C2 kernel with support 2ℓ, W = (3/(4ℓ)) (1 − q/2)⁴ (2q + 1), q = |ξ|/ℓ
+/// (Wendland 1995; ∫W dξ = 1).
+fn kernel(r: Real, ell: Real) -> Real {
+    let q = r.abs() / (2.0 * ell);
+    if q >= 1.0 {
+        return 0.0;
+    }
+    3.0 / (4.0 * ell) * (1.0 - q).powi(4) * (4.0 * q + 1.0)
+}
+
+/// dW/dξ of `kernel` at ξ = `r`.
+fn kernel_gradient(r: Real, ell: Real) -> Real {
+    let support = 2.0 * ell;
+    let q = r.abs() / support;
+    if q >= 1.0 || r == 0.0 {
+        return 0.0;
+    }
+    -30.0 * q * (1.0 - q).powi(3) / (support * support) * r.signum()
+}
+
+/// The particles: structure of arrays, in no particular order.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Column {
+    /// Arc length along the bed (m).
+    pub xi: Vec<Real>,
+    /// Speed along the bed (m/s), positive downhill.
+    pub u: Vec<Real>,
+    /// Mass per metre of width (kg/m).
+    pub m: Vec<Real>,
+    /// Smoothing length (m).
+    pub ell: Vec<Real>,
+    /// Areal density σ = ρh at the last step (kg/m²).
+    pub sigma: Vec<Real>,
+}
+
+impl Column {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.xi.len()
+    }
+
+    /// No particles.
+    pub fn is_empty(&self) -> bool {
+        self.xi.is_empty()
+    }
+}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DepthAveragedStep {
+    /// The step taken (s).
+    pub dt: Real,
+    /// Particles whose normal stress the curvature made negative (a convex bend taken fast):
+    /// their normal stress, and so their friction, was set to zero.
+    pub lift_off: usize,
+}
+
+/// The depth-averaged model of one scene.
+#[derive(Clone, Debug)]
+pub struct DepthAveraged {
+    bed: Bed,
+    friction: BasalFriction,
+    params: Params,
+    column: Column,
+    /// Largest smoothing length (m).
+    ell_max: Real,
+    time: Real,
+    steps: u64,
+    /// Mass that left over either end of the bed (kg/m).
+    outflow_mass: Real,
+}
+
+impl DepthAveraged {
+    /// A model on `bed` with the material of depth `depth(ξ)` (m) between arc lengths `from`
+    /// and `to` (m) at rest, in particles of spacing `dx` (m).
+    pub fn new(
+        bed: Bed,
+        friction: BasalFriction,
+        params: Params,
+        (from, to): (Real, Real),
+        dx: Real,
+        depth: impl Fn(Real) -> Real,
+    ) -> Self {
+        let n = ((to - from) / dx).round().max(1.0) as usize;
+        let spacing = (to - from) / n as Real;
+        let mut column = Column::default();
+        for k in 0..n {
+            let xi = from + (k as Real + 0.5) * spacing;
+            let h = depth(xi);
+            if h > 0.0 {
+                column.xi.push(xi);
+                column.u.push(0.0);
+                column.m.push(params.density * h * spacing);
+                column.ell.push(params.h_factor * spacing);
+                column.sigma.push(params.density * h);
+            }
+        }
+        let mut model = Self {
+            bed,
+            friction,
+            params,
+            column,
+            ell_max: params.max_smoothing_ratio * params.h_factor * spacing,
+            time: 0.0,
+            steps: 0,
+            outflow_mass: 0.0,
+        };
+        // Settle σ and ℓ on each other before the first step.
+        for _ in 0..4 {
+            let order = model.order();
+            model.update_density(&order);
+        }
+        model
+    }
+
+    /// Sets every particle's speed to `u(ξ)` (m/s).
+    pub fn set_speed(&mut self, u: impl Fn(Real) -> Real) {
+        for k in 0..self.column.len() {
+            self.column.u[k] = u(self.column.xi[k]);
+        }
+    }
+
+    /// The particles.
+    pub fn column(&self) -> &Column {
+        &self.column
+    }
+
+    /// The bed.
+    pub fn bed(&self) -> &Bed {
+        &self.bed
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> Real {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Mass in the domain (kg/m).
+    pub fn mass(&self) -> Real {
+        self.column.m.iter().sum()
+    }
+
+    /// Mass that left over either end of the bed (kg/m).
+    pub fn outflow_mass(&self) -> Real {
+        self.outflow_mass
+    }
+
+    /// The flow depth at arc length `xi` (m): the kernel sum of the particles' volumes, each
+    /// with its own smoothing length.
+    pub fn depth_at(&self, xi: Real) -> Real {
+        let c = &self.column;
+        (0..c.len())
+            .map(|j| c.m[j] * kernel(xi - c.xi[j], c.ell[j]))
+            .sum::<Real>()
+            / self.params.density
+    }
+
+    /// Particle indices in arc-length order (ties by index).
+    fn order(&self) -> Vec<usize> {
+        let mut order: Vec<usize> = (0..self.column.len()).collect();
+        order.sort_by(|&a, &b| {
+            self.column.xi[a]
+                .total_cmp(&self.column.xi[b])
+                .then(a.cmp(&b))
+        });
+        order
+    }
+
+    /// For the particle at position `k` of `order`: the positions of `order` within reach
+    /// 2 `reach` of it, in order.
+    fn window(&self, order: &[usize], k: usize, reach: Real) -> std::ops::Range<usize> {
+        let x = self.column.xi[order[k]];
+        let mut lo = k;
+        while lo > 0 && x - self.column.xi[order[lo - 1]] < 2.0 * reach {
+            lo -= 1;
+        }
+        let mut hi = k + 1;
+        while hi < order.len() && self.column.xi[order[hi]] - x < 2.0 * reach {
+            hi += 1;
+        }
+        lo..hi
+    }
+
+    /// σᵢ with the current ℓᵢ, then ℓᵢ = η mᵢ/σᵢ (bounded by `ell_max`) for the next sum.
+    fn update_density(&mut self, order: &[usize]) {
+        let c = &self.column;
+        let eta = self.params.h_factor;
+        let new: Vec<(Real, Real)> = (0..order.len())
+            .into_par_iter()
+            .map(|k| {
+                let i = order[k];
+                let sigma: Real = self
+                    .window(order, k, c.ell[i])
+                    .map(|w| {
+                        let j = order[w];
+                        c.m[j] * kernel(c.xi[i] - c.xi[j], c.ell[i])
+                    })
+                    .sum();
+                (sigma, (eta * c.m[i] / sigma).min(self.ell_max))
+            })
+            .collect();
+        for (k, (sigma, ell)) in new.into_iter().enumerate() {
+            let i = order[k];
+            self.column.sigma[i] = sigma;
+            self.column.ell[i] = ell;
+        }
+    }
+
+    /// Advances the model by one step of at most `dt_max` (s).
+    pub fn step(&mut self, dt_max: Real) -> DepthAveragedStep {
+        let p = self.params;
+        let g = p.gravity;
+        let order = self.order();
+        self.update_density(&order);
+        let c = &self.column;
+        let n = c.len();
+        // Per particle: inclination, its rate, pressure P (N/m) and wave speed c (m/s).
+        let local: Vec<(Real, Real, Real, Real)> = (0..n)
+            .map(|i| {
+                let (theta, dtheta) = self.bed.angle(c.xi[i]);
+                let gn = p.earth_pressure * g * theta.cos();
+                let pressure = 0.5 * gn * c.sigma[i] * c.sigma[i] / p.density;
+                (
+                    theta,
+                    dtheta,
+                    pressure,
+                    (gn * c.sigma[i] / p.density).sqrt(),
+                )
+            })
+            .collect();
+        let reach = c.ell.iter().copied().fold(0.0, Real::max);
+        let accel: Vec<Real> = (0..n)
+            .into_par_iter()
+            .map(|k| {
+                let i = order[k];
+                let (theta, _, pi, ci) = local[i];
+                let mut a = g * theta.sin();
+                for w in self.window(&order, k, reach) {
+                    let j = order[w];
+                    if j == i {
+                        continue;
+                    }
+                    let r = c.xi[i] - c.xi[j];
+                    let ell = 0.5 * (c.ell[i] + c.ell[j]);
+                    let grad = kernel_gradient(r, ell);
+                    if grad == 0.0 {
+                        continue;
+                    }
+                    let (pj, cj) = (local[j].2, local[j].3);
+                    let mut term = pi / (c.sigma[i] * c.sigma[i]) + pj / (c.sigma[j] * c.sigma[j]);
+                    let approach = (c.u[i] - c.u[j]) * r;
+                    if approach < 0.0 {
+                        let mu = ell * approach / (r * r + 0.01 * ell * ell);
+                        let sigma = 0.5 * (c.sigma[i] + c.sigma[j]);
+                        term += -p.artificial_viscosity * 0.5 * (ci + cj) * mu / sigma;
+                    }
+                    a -= c.m[j] * term * grad;
+                }
+                a
+            })
+            .collect();
+        let mut dt = dt_max;
+        for (i, l) in local.iter().enumerate() {
+            let speed = c.u[i].abs() + l.3;
+            if speed > 0.0 {
+                dt = dt.min(p.courant * c.ell[i] / speed);
+            }
+        }
+        // The explicit part, then the basal shear implicitly (module docs).
+        let dry = self.friction.dry_coefficient();
+        let turbulent = self.friction.turbulent_coefficient(g);
+        let mut lift_off = 0;
+        let mut by_index = vec![0.0; n];
+        for (k, a) in accel.into_iter().enumerate() {
+            by_index[order[k]] = a;
+        }
+        for i in 0..n {
+            let (theta, dtheta, _, _) = local[i];
+            let h = self.column.sigma[i] / p.density;
+            let mut u = self.column.u[i] + dt * by_index[i];
+            if turbulent > 0.0 {
+                u /= 1.0 + dt * turbulent * u.abs() / h;
+            }
+            let mut normal = g * theta.cos();
+            if p.curvature {
+                normal -= u * u * dtheta;
+            }
+            if normal < 0.0 {
+                normal = 0.0;
+                lift_off += 1;
+            }
+            let stop = dt * dry * normal;
+            u = u.signum() * (u.abs() - stop).max(0.0);
+            self.column.u[i] = u;
+            self.column.xi[i] += dt * u;
+        }
+        self.remove_outflow();
+        self.time += dt;
+        self.steps += 1;
+        DepthAveragedStep { dt, lift_off }
+    }
+
+    /// Removes the particles beyond either end of the bed, adding their mass to the outflow.
+    fn remove_outflow(&mut self) {
+        let length = self.bed.length();
+        let c = &mut self.column;
+        let keep: Vec<bool> = c.xi.iter().map(|x| (0.0..=length).contains(x)).collect();
+        if keep.iter().all(|k| *k) {
+            return;
+        }
+        self.outflow_mass +=
+            c.m.iter()
+                .zip(&keep)
+                .filter(|(_, k)| !**k)
+                .map(|(m, _)| m)
+                .sum::<Real>();
+        let mut it = keep.iter();
+        c.xi.retain(|_| *it.next().unwrap_or(&true));
+        for v in [&mut c.u, &mut c.m, &mut c.ell, &mut c.sigma] {
+            let mut it = keep.iter();
+            v.retain(|_| *it.next().unwrap_or(&true));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_kernel_has_unit_integral_and_its_gradient_is_its_derivative() {
+        let ell = 0.3;
+        let n = 20_000;
+        let dx = 4.0 * ell / n as Real;
+        let integral: Real = (0..n)
+            .map(|k| kernel(-2.0 * ell + (k as Real + 0.5) * dx, ell) * dx)
+            .sum();
+        assert!((integral - 1.0).abs() < 1e-8, "{integral}");
+        for r in [-0.5, -0.1, 0.05, 0.2, 0.55] {
+            let e = 1e-6;
+            let fd = (kernel(r + e, ell) - kernel(r - e, ell)) / (2.0 * e);
+            assert!((fd - kernel_gradient(r, ell)).abs() < 1e-6, "{r}");
+        }
+    }
+}
