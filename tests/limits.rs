@@ -226,6 +226,34 @@ fn inputs_that_were_wrong_without_a_word_are_refused() {
         ),
         &["takes no `angle`"],
     );
+    // Voellmy's two coefficients, each named: missing, on another kind, out of range.
+    let bed = |friction: &str| {
+        m.replace(
+            "[numerics]",
+            &format!("[bed]\nfriction = {friction}\n[numerics]"),
+        )
+    };
+    for (friction, says) in [
+        (r#"{ kind = "voellmy", mu = 0.2 }"#, "needs `mu`"),
+        (
+            r#"{ kind = "voellmy", mu = 0.2, xi = 500.0, angle = 20.0 }"#,
+            "not `angle`",
+        ),
+        (
+            r#"{ kind = "coulomb", angle = 20.0, xi = 500.0 }"#,
+            "takes no `mu` or `xi`",
+        ),
+        (
+            r#"{ kind = "voellmy", mu = 0.2, xi = -1.0 }"#,
+            "bed.friction.xi",
+        ),
+        (
+            r#"{ kind = "voellmy", mu = -0.1, xi = 500.0 }"#,
+            "bed.friction.mu",
+        ),
+    ] {
+        refused(&bed(friction), &[says]);
+    }
     refused(
         &m.replace("sound_speed = 20.0", "sound_speed = 20.0\nh_factor = 20.0"),
         &["numerics.h_factor"],

@@ -625,3 +625,61 @@ fn capped_viscosity_film_flows_as_the_newtonian_film_at_the_step_cap() {
         100.0 * rel
     );
 }
+
+/// Voellmy's bed friction in the slice (τ_b = μ σₙ + ρ g u²/ξ): a layer viscous enough to
+/// slide as a plug on a 30° periodic strip from rest follows the plug's closed form
+/// ū = u∞ tanh(a t/u∞), a = g (sin θ − μ cos θ), u∞ = √(ξ h cos θ (tan θ − μ)), the same law
+/// the depth-averaged model is checked against. μ = 0 isolates the velocity-squared part (the
+/// dry part is the Coulomb friction's own code); measured −1.9 % at 0.3 s, −1.4 % at 0.6 s.
+#[test]
+fn a_plug_on_a_voellmy_bed_follows_the_voellmy_closed_form() {
+    let (theta_deg, mu, xi, h, eta): (f64, f64, f64, f64, f64) = (30.0, 0.0, 500.0, 0.02, 100.0);
+    let mut scene = common::scene(&format!(
+        r#"
+[terrain]
+points = [[0.0, 0.0], [0.04, 0.0]]
+[periodic]
+slope = {theta_deg}
+[material]
+density = 1000.0
+rheology = {{ kind = "newtonian", viscosity = {eta} }}
+[bed]
+friction = {{ kind = "voellmy", mu = {mu}, xi = {xi} }}
+[numerics]
+dx = 0.002
+sound_speed = 20.0
+[[release]]
+s_start = 0.0
+s_end = 0.04
+thickness = {h}
+[end]
+time = 0.3
+"#
+    ));
+    let theta = theta_deg.to_radians();
+    let g = 9.81;
+    let a = g * (theta.sin() - mu * theta.cos());
+    let u_inf = (xi * h * theta.cos() * (theta.tan() - mu)).sqrt();
+    let mut records = Vec::new();
+    let t = 0.3;
+    advance(&mut scene.solver, t, t, &mut records);
+    let p = scene.solver.particles();
+    let mean = p.u.iter().zip(&p.m).map(|(u, m)| u.x * m).sum::<f64>() / p.total_mass();
+    let (lo, hi) = p.u.iter().fold((f64::MAX, f64::MIN), |(lo, hi), u| {
+        (lo.min(u.x), hi.max(u.x))
+    });
+    let expected = u_inf * (a * t / u_inf).tanh();
+    eprintln!(
+        "Voellmy plug at t = {t} s: mean {mean:.4} m/s (particles {lo:.4}–{hi:.4}), closed form {expected:.4} m/s"
+    );
+    // The plug's premise: the speeds spread no more than the shear across the layer allows,
+    // τ_b h/(2η) ≤ ρ g h² sin θ/(2η) = 0.01 m/s, and 1 % of the speed for the settling.
+    assert!(hi - lo <= 0.01 * mean + 1000.0 * g * h * h * theta.sin() / (2.0 * eta));
+    // 3 %: the measured −1.9 % is more than the plug's shear (0.3 %) or the step explain,
+    // and is left room for; a law off by its scale (the stress carried by every particle
+    // instead of one per Δx of bed, ten layers here) would be off by far more.
+    assert!(
+        ((mean - expected) / expected).abs() < 0.03,
+        "t = {t}: {mean} against {expected}"
+    );
+}

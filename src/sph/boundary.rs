@@ -322,6 +322,21 @@ pub fn coulomb_friction(u: Vec2, wall_acc: Vec2, tan_delta: Real, dt: Real) -> V
     u - ut * (dv / speed_t)
 }
 
+/// The velocity-squared part of Voellmy's friction on a particle at the bed: the tangential
+/// velocity (relative to the wall acceleration's direction) decelerated at c u_t², implicitly,
+/// u_t ← u_t/(1 + c |u_t| Δt), so that it slows a fast particle without reversing it.
+#[inline]
+pub fn turbulent_friction(u: Vec2, wall_acc: Vec2, c: Real, dt: Real) -> Vec2 {
+    let an = wall_acc.norm();
+    if an == 0.0 {
+        return u;
+    }
+    let n = wall_acc / an;
+    let un = n * u.dot(&n);
+    let ut = u - un;
+    un + ut / (1.0 + c * ut.norm() * dt)
+}
+
 /// No slip: removes the tangential velocity (relative to the wall direction `normal`).
 #[inline]
 pub fn no_slip(u: Vec2, normal: Vec2) -> Vec2 {

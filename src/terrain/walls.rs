@@ -32,6 +32,16 @@ pub enum BedFriction {
     /// No slip: particles within one particle spacing of the wall lose their tangential
     /// velocity each step (a rough bed).
     NoSlip,
+    /// Voellmy (1955), the basal law of RAMMS and AvaFrame: τ_b = μ σₙ + ρ g u²/ξ. The dry
+    /// part acts as Coulomb's with tan δ = μ; the velocity-squared part is a stress on the
+    /// bed, carried by the particles within one spacing of it, each standing for Δx of bed:
+    /// a deceleration g u_t²/(ξ Δx) of its tangential velocity, applied implicitly.
+    Voellmy {
+        /// Dry-friction coefficient μ (dimensionless).
+        mu: Real,
+        /// Turbulent friction coefficient ξ (m/s²).
+        xi: Real,
+    },
 }
 
 /// A friction table as written. Read through this rather than by serde's tag alone, which
@@ -42,12 +52,29 @@ pub enum BedFriction {
 struct FrictionTable {
     kind: String,
     angle: Option<Real>,
+    mu: Option<Real>,
+    xi: Option<Real>,
 }
 
 impl TryFrom<FrictionTable> for BedFriction {
     type Error = String;
 
     fn try_from(t: FrictionTable) -> Result<Self, String> {
+        if t.kind == "voellmy" {
+            return match (t.mu, t.xi, t.angle) {
+                (Some(mu), Some(xi), None) => Ok(Self::Voellmy { mu, xi }),
+                (_, _, Some(_)) => {
+                    Err("kind = \"voellmy\" takes `mu` and `xi`, not `angle` (μ = tan δ)".into())
+                }
+                _ => Err("kind = \"voellmy\" needs `mu` (dimensionless) and `xi` (m/s²)".into()),
+            };
+        }
+        if t.mu.is_some() || t.xi.is_some() {
+            return Err(format!(
+                "kind = \"{}\" takes no `mu` or `xi` (only \"voellmy\" has them)",
+                t.kind
+            ));
+        }
         match (t.kind.as_str(), t.angle) {
             ("coulomb", Some(angle)) => Ok(Self::Coulomb { angle }),
             ("coulomb", None) => Err("kind = \"coulomb\" needs `angle` (degrees)".into()),
@@ -57,7 +84,7 @@ impl TryFrom<FrictionTable> for BedFriction {
             ("none", None) => Ok(Self::None),
             ("no_slip", None) => Ok(Self::NoSlip),
             (other, _) => Err(format!(
-                "unknown friction kind `{other}`, expected \"none\", \"coulomb\" or \"no_slip\""
+                "unknown friction kind `{other}`, expected \"none\", \"coulomb\", \"voellmy\" or \"no_slip\""
             )),
         }
     }

@@ -301,5 +301,11 @@ fn check_friction(key: &str, f: &BedFriction) -> Result<(), String> {
             "{key}.angle must be in [0, 90) degrees, got {angle}"
         ));
     }
+    if let BedFriction::Voellmy { mu, xi } = f {
+        if !(*mu >= 0.0 && mu.is_finite()) {
+            return Err(format!("{key}.mu must be a number ≥ 0, got {mu}"));
+        }
+        positive(&format!("{key}.xi"), *xi)?;
+    }
     Ok(())
 }

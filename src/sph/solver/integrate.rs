@@ -37,6 +37,8 @@ struct Kick<'a> {
     inlet: Option<&'a Inflow>,
     /// The friction of each wall owner.
     friction: &'a [BedFriction],
+    /// Magnitude of gravity (m/s²), for Voellmy's velocity-squared part.
+    g: Real,
 }
 
 impl Kick<'_> {
@@ -58,6 +60,7 @@ impl Kick<'_> {
             side_walls,
             inlet,
             friction,
+            g,
         } = *self;
         let mut v = u + r.acc * dt;
         if let Some((width, mu_w)) = side_walls
@@ -81,6 +84,12 @@ impl Kick<'_> {
                 BedFriction::NoSlip => {
                     if wall.distance < dx {
                         v = boundary::no_slip(v, r.wall_acc);
+                    }
+                }
+                BedFriction::Voellmy { mu, xi } => {
+                    v = boundary::coulomb_friction(v, r.wall_acc, mu, dt);
+                    if wall.distance < dx {
+                        v = boundary::turbulent_friction(v, r.wall_acc, g / (xi * dx), dt);
                     }
                 }
             }
@@ -109,6 +118,7 @@ impl Solver {
             side_walls: self.side_walls,
             inlet,
             friction: &self.wall_friction,
+            g: self.gravity.norm(),
         };
         let Particles { x, u, rho, .. } = &mut self.particles;
         x.par_iter_mut()
