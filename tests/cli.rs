@@ -975,7 +975,7 @@ fn converge_before_and_validate_case_name_their_bad_input() {
         "{err}"
     );
     assert!(
-        err.contains("bagnold, paper_film, dam_break, stream_on_wall"),
+        err.contains("bagnold, paper_film, dam_break, depth_averaged, stream_on_wall"),
         "{err}"
     );
 }

@@ -56,8 +56,9 @@ pub struct ValidateArgs {
     #[arg(long, default_value_t = 0, value_parser = super::threads)]
     pub threads: usize,
     /// Only this case of the set (repeat for several), e.g. `flume_weirs`. The quick set:
-    /// bagnold, paper_film, dam_break, stream_on_wall; the full set adds flume_slopes,
-    /// flume_weirs and flume_options; the stress set's are listed in docs/stress.md.
+    /// bagnold, paper_film, dam_break, depth_averaged, stream_on_wall; the full set adds
+    /// flume_slopes, flume_weirs and flume_options; the stress set's are listed in
+    /// docs/stress.md.
     #[arg(long = "case")]
     pub cases: Vec<String>,
     /// Runs of one case at once, sharing the threads (a sweep of small scenes goes

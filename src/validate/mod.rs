@@ -17,6 +17,7 @@
 //! - `bagnold.rs`, `paper_film.rs`: steady films in a periodic strip against closed forms
 //!   (the strip's scene in `strip.rs`);
 //! - `dam_break.rs`, `stream_on_wall.rs`: the fixed scenes under `scenes/`;
+//! - `depth_averaged.rs`: the depth-averaged model against its closed forms;
 //! - `flume/`: the founding paper's flume (its scene and model options in `flume/mod.rs`;
 //!   Fig. 3 in `slopes.rs`, Fig. 5 in `weirs.rs`, the options' table in `options.rs` with
 //!   Figs. 6–7 in `profile_pressure.rs`; window profiles in `layers.rs`).
@@ -33,6 +34,7 @@ use crate::sph::params::ViscousStep;
 
 mod bagnold;
 mod dam_break;
+pub mod depth_averaged;
 mod flume;
 mod jobs;
 mod paper_film;
@@ -242,6 +244,7 @@ fn cases(set: &str) -> Vec<(&'static str, CaseFn)> {
             case("bagnold", |v| v.bagnold(&[10, 20, 40])),
             case("paper_film", |v| v.paper_film(&[10, 20, 40], true)),
             case("dam_break", Validator::dam_break),
+            case("depth_averaged", Validator::depth_averaged),
             case("stream_on_wall", Validator::stream_on_wall),
             case("flume_slopes", Validator::flume_slopes),
             case("flume_weirs", Validator::flume_weirs),
@@ -251,6 +254,7 @@ fn cases(set: &str) -> Vec<(&'static str, CaseFn)> {
             case("bagnold", |v| v.bagnold(&[10])),
             case("paper_film", |v| v.paper_film(&[10], false)),
             case("dam_break", Validator::dam_break),
+            case("depth_averaged", Validator::depth_averaged),
             case("stream_on_wall", Validator::stream_on_wall),
         ],
     }
