@@ -1,5 +1,6 @@
 //! `talus bench`: solver throughput on a water dam break and a granular flume block, at
-//! several particle counts and thread counts.
+//! several particle counts and thread counts; and the depth-averaged model's runout of the
+//! shipped avalanche paths, from release to rest.
 //!
 //! For each case: the scene is built, run for `flow_time` simulated seconds (0: not at all)
 //! so that the timed steps are those of a flow under way, a few steps more settle the time
@@ -165,5 +166,131 @@ pub fn measure(
             bytes_per_particle: solver.heap_bytes() as Real / n as Real,
             dt,
         })
+    })
+}
+
+/// A shipped avalanche path for the depth-averaged runout benchmark.
+#[derive(Clone, Copy, Debug)]
+pub struct ApproachPath {
+    /// Its name (the CSV's `case` column).
+    pub name: &'static str,
+    /// Its profile CSV (`s_m`, `z_m`), shipped in `terrain/`.
+    pub profile_csv: &'static str,
+    /// Chainage of the release (m): where the path runs inside the release polygon
+    /// (terrain-real's scenario JSON).
+    pub release: (Real, Real),
+    /// Release thickness normal to the slope (m).
+    pub thickness: Real,
+}
+
+/// The AvaFrame test paths shipped in `terrain/avaframe/`, each released 1 m thick.
+pub const APPROACH_PATHS: [ApproachPath; 2] = [
+    ApproachPath {
+        name: "depth-averaged avaAlr",
+        profile_csv: include_str!("../terrain/avaframe/avaAlr/avaAlr_profile_5m.csv"),
+        release: (8.4, 378.15),
+        thickness: 1.0,
+    },
+    ApproachPath {
+        name: "depth-averaged avaWog",
+        profile_csv: include_str!("../terrain/avaframe/avaWog/avaWog_profile_5m.csv"),
+        release: (9.47, 383.48),
+        thickness: 1.0,
+    },
+];
+
+/// The depth-averaged runout of one path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ApproachRow {
+    /// The path's name.
+    pub case: &'static str,
+    /// Particles released.
+    pub particles: usize,
+    /// Worker threads.
+    pub threads: usize,
+    /// Chainage of the farthest particle at rest (m).
+    pub runout_s_m: Real,
+    /// Simulated time to rest (s).
+    pub simulated_s: Real,
+    /// Steps to rest.
+    pub steps: u64,
+    /// Median wall time from release to rest over the repeats (s).
+    pub wall_s: Real,
+    /// Particle-steps per second of the median run.
+    pub particle_steps_per_s: Real,
+}
+
+/// Runs `path` with about `n` particles over its release, snow at 200 kg/m³ on a Coulomb bed
+/// of δ = 20° (the shipped slice scenario's), from release until every particle is at rest or
+/// 600 s, `repeats` times on `threads` threads.
+pub fn approach_runout(
+    path: &ApproachPath,
+    n: usize,
+    threads: usize,
+    repeats: usize,
+) -> Result<ApproachRow, BenchError> {
+    use crate::depth_averaged::{BasalFriction, Bed, DepthAveraged, Params};
+    let err = |message: String| BenchError {
+        case: path.name,
+        particles: n,
+        message,
+    };
+    let profile = crate::terrain::profile::Profile::from_csv_text(path.profile_csv, path.name)
+        .map_err(|e| err(e.to_string()))?;
+    let bed = Bed::new(&profile);
+    let (from, to) = (bed.xi_at_s(path.release.0), bed.xi_at_s(path.release.1));
+    let dx = (to - from) / n.max(1) as Real;
+    let params = Params {
+        density: 200.0,
+        ..Params::default()
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| err(e.to_string()))?;
+    let mut walls = Vec::new();
+    let mut last = None;
+    for _ in 0..repeats.max(1) {
+        let start = Instant::now();
+        let (model, particle_steps) = pool.install(|| {
+            let mut model = DepthAveraged::new(
+                bed.clone(),
+                BasalFriction::Coulomb { angle: 20.0 },
+                params,
+                (from, to),
+                dx,
+                |_| path.thickness,
+            );
+            let mut particle_steps = 0u64;
+            while model.time() < 600.0 {
+                particle_steps += model.column().len() as u64;
+                model.step(1.0);
+                if model.column().u.iter().all(|u| *u == 0.0) {
+                    break;
+                }
+            }
+            (model, particle_steps)
+        });
+        walls.push(start.elapsed().as_secs_f64());
+        last = Some((model, particle_steps));
+    }
+    let Some((model, particle_steps)) = last else {
+        return Err(err("no run".into()));
+    };
+    let wall = median(&mut walls);
+    let c = model.column();
+    let runout =
+        c.xi.iter()
+            .map(|x| model.bed().point(*x).0)
+            .fold(Real::NAN, Real::max);
+    Ok(ApproachRow {
+        case: path.name,
+        particles: c.len(),
+        threads,
+        runout_s_m: runout,
+        simulated_s: model.time(),
+        steps: model.steps(),
+        wall_s: wall,
+        particle_steps_per_s: particle_steps as Real / wall,
     })
 }

@@ -1018,3 +1018,47 @@ fn bench_prints_one_row_per_case_size_and_thread_count() {
         assert!(rate > 0.0 && bytes > 50.0, "{r:?}");
     }
 }
+
+/// The depth-averaged runout benchmark: a row per shipped path, and a runout on stderr that is
+/// past the release and on the path (avaAlr's profile ends at s = 3889 m, avaWog's at 2527 m).
+#[test]
+fn bench_times_the_depth_averaged_runout_of_the_shipped_paths() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = talus(
+        &[
+            "bench",
+            "--cases",
+            "depth_averaged",
+            "--sizes",
+            "60",
+            "--threads",
+            "1",
+            "--repeats",
+            "1",
+        ],
+        dir.path(),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2, "{text}");
+    assert!(
+        rows[0].starts_with("depth-averaged avaAlr,")
+            && rows[1].starts_with("depth-averaged avaWog,")
+    );
+    let runouts: Vec<f64> = stderr
+        .lines()
+        .filter_map(|l| {
+            l.split("runout s = ")
+                .nth(1)?
+                .split(' ')
+                .next()?
+                .parse()
+                .ok()
+        })
+        .collect();
+    assert_eq!(runouts.len(), 2, "{stderr}");
+    assert!(runouts[0] > 1000.0 && runouts[0] < 3889.0, "{runouts:?}");
+    assert!(runouts[1] > 1000.0 && runouts[1] < 2527.0, "{runouts:?}");
+}

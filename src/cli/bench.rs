@@ -14,6 +14,9 @@ pub enum BenchCase {
     /// A block of glass beads on the paper's 30° flume, Table 1 rheology,
     /// frictionless bed.
     Granular,
+    /// The depth-averaged model on the shipped avaAlr and avaWog paths, from release to rest
+    /// (`--sizes`: particles over the release, e.g. 400; `--steps` and `--flow-time` unused).
+    DepthAveraged,
 }
 
 impl BenchCase {
@@ -22,6 +25,7 @@ impl BenchCase {
         match self {
             Self::DamBreak => "dam break",
             Self::Granular => "granular flume",
+            Self::DepthAveraged => "depth-averaged",
         }
     }
 
@@ -30,6 +34,7 @@ impl BenchCase {
         match self {
             Self::DamBreak => talus::bench::dam_break_scenario(n),
             Self::Granular => talus::bench::granular_scenario(n),
+            Self::DepthAveraged => String::new(),
         }
     }
 }
@@ -72,6 +77,10 @@ const HEADER: &str = "case,particles,threads,flow_time_s,particle_steps_per_s,wa
 pub fn bench(args: BenchArgs) -> Result<(), CliError> {
     println!("{HEADER}");
     for &case in &args.cases {
+        if case == BenchCase::DepthAveraged {
+            approach(&args)?;
+            continue;
+        }
         for &n in &args.sizes {
             let toml = case.scenario(n);
             for &t in &args.threads {
@@ -84,6 +93,34 @@ pub fn bench(args: BenchArgs) -> Result<(), CliError> {
                     args.flow_time,
                 )?;
                 print_row(&r, args.flow_time);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The depth-averaged runout of each shipped path at each size and thread count: a row of
+/// `HEADER` (its flow time the simulated time to rest, its wall time per simulated second and
+/// mean step from the run to rest) and, on stderr, the runout and the wall time to rest.
+fn approach(args: &BenchArgs) -> Result<(), CliError> {
+    for path in &talus::bench::APPROACH_PATHS {
+        for &n in &args.sizes {
+            for &t in &args.threads {
+                let r = talus::bench::approach_runout(path, n, t, args.repeats)?;
+                println!(
+                    "{},{},{},{:.1},{:.4e},{:.4e},,{:.3e}",
+                    r.case,
+                    r.particles,
+                    r.threads,
+                    r.simulated_s,
+                    r.particle_steps_per_s,
+                    r.wall_s / r.simulated_s,
+                    r.simulated_s / r.steps as f64
+                );
+                eprintln!(
+                    "  {}: runout s = {:.1} m, at rest after {:.1} s simulated ({} steps), {:.3} s wall (median of {}), {} threads",
+                    r.case, r.runout_s_m, r.simulated_s, r.steps, r.wall_s, args.repeats, r.threads
+                );
             }
         }
     }

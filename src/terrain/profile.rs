@@ -60,8 +60,14 @@ impl Profile {
             path: path.to_path_buf(),
             cause,
         })?;
+        Self::from_csv_text(&text, &origin)
+    }
+
+    /// A profile CSV's text, as `from_csv` reads it; `origin` names it in messages.
+    pub fn from_csv_text(text: &str, origin: &str) -> Result<Self, TerrainError> {
+        let origin = origin.to_string();
         let rows =
-            super::columns::read_two(&text, &origin, ("s", &["s_m", "s"]), ("z", &["z_m", "z"]))?;
+            super::columns::read_two(text, &origin, ("s", &["s_m", "s"]), ("z", &["z_m", "z"]))?;
         let points: Vec<(Real, Real)> = rows.iter().map(|r| (r.1, r.2)).collect();
         let lines: Vec<u64> = rows.iter().map(|r| r.0).collect();
         Self::new(&points, &origin).map_err(|e| match e {
