@@ -47,8 +47,12 @@ fn a_voellmy_layer_on_a_uniform_slope_follows_its_closed_form() {
 
 #[test]
 fn a_parabolic_cap_spreads_as_savage_and_hutter_s_similarity_solution() {
-    let (rms, l) = parabolic_cap(0.05);
+    let (rms, l, rear) = parabolic_cap(0.05);
     eprintln!("cap after 2 s: L = {l} m; RMS depth error {rms}");
+    assert!(
+        rear > 0.0,
+        "the cap's rear must move downhill for the solution to hold"
+    );
     // Not the initial half-length: the cap did spread.
     assert!(l > 9.0, "{l}");
     // The band of the dam break's depth, 5 % RMS of the cap's height.
@@ -120,4 +124,41 @@ fn the_depth_averaged_model_gives_the_same_bits_at_any_number_of_threads() {
     let one = run(1);
     assert_eq!(one, run(2));
     assert_eq!(one, run(4));
+}
+
+/// Froude similarity: the dam break scaled by λ in length (√λ in time and speed) gives the
+/// same dimensionless state. The model has no scale of its own (every tunable is a ratio), so
+/// the positions and speeds agree to rounding, far below any physical difference.
+#[test]
+fn the_depth_averaged_dam_break_is_the_same_at_every_scale() {
+    let state = |lambda: Real| {
+        let mut model = DepthAveraged::new(
+            incline(30.0, 40.0 * lambda),
+            BasalFriction::Coulomb { angle: 20.0 },
+            Params::default(),
+            (5.0 * lambda, 15.0 * lambda),
+            0.05 * lambda,
+            |_| lambda,
+        );
+        run_to(&mut model, lambda.sqrt());
+        let c = model.column().clone();
+        let x: Vec<Real> = c.xi.iter().map(|x| x / lambda).collect();
+        let u: Vec<Real> = c.u.iter().map(|u| u / lambda.sqrt()).collect();
+        (x, u, model.steps())
+    };
+    let (x1, u1, steps) = state(1.0);
+    for lambda in [0.01, 5.0] {
+        let (x, u, s) = state(lambda);
+        assert_eq!(s, steps, "λ = {lambda}: the same steps");
+        for k in 0..x1.len() {
+            assert!(
+                (x[k] - x1[k]).abs() < 1e-9 * 40.0,
+                "λ = {lambda}, particle {k}"
+            );
+            assert!(
+                (u[k] - u1[k]).abs() < 1e-9 * 10.0,
+                "λ = {lambda}, particle {k}"
+            );
+        }
+    }
 }

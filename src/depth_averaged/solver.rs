@@ -395,9 +395,7 @@ impl DepthAveraged {
                 .filter(|(_, k)| !**k)
                 .map(|(m, _)| m)
                 .sum::<Real>();
-        let mut it = keep.iter();
-        c.xi.retain(|_| *it.next().unwrap_or(&true));
-        for v in [&mut c.u, &mut c.m, &mut c.ell, &mut c.sigma] {
+        for v in [&mut c.xi, &mut c.u, &mut c.m, &mut c.ell, &mut c.sigma] {
             let mut it = keep.iter();
             v.retain(|_| *it.next().unwrap_or(&true));
         }

@@ -308,12 +308,9 @@ fn merge_contacts(pushes: impl Iterator<Item = (Real, Vec2)>) -> Vec2 {
 /// never reversed.
 #[inline]
 pub fn coulomb_friction(u: Vec2, wall_acc: Vec2, tan_delta: Real, dt: Real) -> Vec2 {
-    let an = wall_acc.norm();
-    if an == 0.0 {
+    let Some((an, _, ut)) = split_at_wall(u, wall_acc) else {
         return u;
-    }
-    let n = wall_acc / an;
-    let ut = u - n * u.dot(&n);
+    };
     let speed_t = ut.norm();
     if speed_t == 0.0 {
         return u;
@@ -327,14 +324,23 @@ pub fn coulomb_friction(u: Vec2, wall_acc: Vec2, tan_delta: Real, dt: Real) -> V
 /// u_t ← u_t/(1 + c |u_t| Δt), so that it slows a fast particle without reversing it.
 #[inline]
 pub fn turbulent_friction(u: Vec2, wall_acc: Vec2, c: Real, dt: Real) -> Vec2 {
+    let Some((_, un, ut)) = split_at_wall(u, wall_acc) else {
+        return u;
+    };
+    un + ut / (1.0 + c * ut.norm() * dt)
+}
+
+/// `u` split along the wall acceleration's direction: (|a_wall|, normal part, tangential
+/// part); none where the wall pushes nothing.
+#[inline]
+fn split_at_wall(u: Vec2, wall_acc: Vec2) -> Option<(Real, Vec2, Vec2)> {
     let an = wall_acc.norm();
     if an == 0.0 {
-        return u;
+        return None;
     }
     let n = wall_acc / an;
     let un = n * u.dot(&n);
-    let ut = u - un;
-    un + ut / (1.0 + c * ut.norm() * dt)
+    Some((an, un, u - un))
 }
 
 /// No slip: removes the tangential velocity (relative to the wall direction `normal`).

@@ -121,8 +121,9 @@ pub fn dam_break(dx: Real) -> DamBreak {
 /// cap while every part moves downhill; its centre accelerates at g (sin θ − cos θ tan δ) and
 /// L'' = (3/2) k g cos θ V/L², V = (4/3) h_m L, h_m = 3V/(4L). On 35° with δ = 25°, 10 m long,
 /// 1 m high, launched at 10 m/s, after 2 s at spacing `dx`: the RMS depth error over the cap
-/// (over its height), and L (m). The ODE is solved by RK4 at 10 μs.
-pub fn parabolic_cap(dx: Real) -> (Real, Real) {
+/// (over its height), L (m), and the solution's premise, u₀ − L' (m/s): the rear, at
+/// u₀ + a t − L', still moves downhill where it is positive. The ODE is solved by RK4 at 10 μs.
+pub fn parabolic_cap(dx: Real) -> (Real, Real, Real) {
     let (theta_deg, delta_deg, h0, l0, u0): (Real, Real, Real, Real, Real) =
         (35.0, 25.0, 1.0, 5.0, 10.0);
     let (theta, delta) = (theta_deg.to_radians(), delta_deg.to_radians());
@@ -149,8 +150,6 @@ pub fn parabolic_cap(dx: Real) -> (Real, Real) {
         l += dt / 6.0 * (k1l + 2.0 * k2l + 2.0 * k3l + k4l);
         dl += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
     }
-    // The solution's premise: the rear, at u₀ + a t − L', still moves downhill (L' < u₀).
-    debug_assert!(u0 - dl > 0.0);
     let a = G * (theta.sin() - theta.cos() * delta.tan());
     let centre = centre0 + u0 * t_end + 0.5 * a * t_end * t_end;
     let h_max = 3.0 * area / (4.0 * l);
@@ -161,7 +160,7 @@ pub fn parabolic_cap(dx: Real) -> (Real, Real) {
             (model.depth_at(x) - h_max * (1.0 - ((x - centre) / l).powi(2))).powi(2)
         })
         .sum();
-    ((sq / samples as Real).sqrt() / h_max, l)
+    ((sq / samples as Real).sqrt() / h_max, l, u0 - dl)
 }
 
 /// A Voellmy layer (μ = 0.2, ξ = 500 m/s², 1 m deep, 200 m long) on a 30° slope from rest at
@@ -240,13 +239,16 @@ impl Validator {
             }
             checks.push(c);
         }
-        let (cap, l) = parabolic_cap(0.05);
-        checks.push(check(
+        let (cap, l, rear) = parabolic_cap(0.05);
+        let mut c = check(
             "RMS depth error over the cap / its height, Δ = 0.05 m".into(),
             format!("Savage & Hutter (1991) parabolic cap, 35°, δ = 25°, 2 s: L = {l:.3} m"),
             cap,
             0.05,
-        ));
+        );
+        // The closed form holds only while the cap's rear moves downhill.
+        c.pass = c.pass.map(|p| p && rear > 0.0);
+        checks.push(c);
         for (t, u, expected) in voellmy_layer(0.5, &[2.0, 5.0, 20.0]) {
             let mut c = check(
                 format!("speed of the layer's middle at t = {t} s, Δ = 0.5 m"),

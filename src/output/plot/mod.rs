@@ -305,13 +305,16 @@ impl Chart {
 
     /// Writes `<stem>.svg` (text as paths) and `<stem>.png` (WIDTH × HEIGHT).
     pub fn write(&self, stem: &Path) -> Result<(), OutputError> {
-        let (svg, png) = render(&self.to_svg(), stem)?;
-        let svg_path = stem.with_extension("svg");
-        super::atomic::write(&svg_path, svg)?;
-        let png_path = stem.with_extension("png");
-        super::atomic::write(&png_path, png)?;
-        Ok(())
+        write_rendered(&self.to_svg(), stem)
     }
+}
+
+/// Renders `svg` and writes `<stem>.svg` (text as paths) and `<stem>.png`.
+pub(crate) fn write_rendered(svg: &str, stem: &Path) -> Result<(), OutputError> {
+    let (svg, png) = render(svg, stem)?;
+    super::atomic::write(&stem.with_extension("svg"), svg)?;
+    super::atomic::write(&stem.with_extension("png"), png)?;
+    Ok(())
 }
 
 /// A legend entry: name, colour, style.

@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::{FAMILY, PALETTE, Style, dash, esc, range, render, tick_label, ticks};
+use super::{FAMILY, PALETTE, Style, dash, esc, range, tick_label, ticks};
 use crate::math::Real;
 use crate::output::OutputError;
 
@@ -298,10 +298,7 @@ impl Figure {
 
     /// Writes `<stem>.svg` (text as paths) and `<stem>.png`.
     pub fn write(&self, stem: &Path) -> Result<(), OutputError> {
-        let (svg, png) = render(&self.to_svg(), stem)?;
-        crate::output::atomic::write(&stem.with_extension("svg"), svg)?;
-        crate::output::atomic::write(&stem.with_extension("png"), png)?;
-        Ok(())
+        super::write_rendered(&self.to_svg(), stem)
     }
 }
 
@@ -540,6 +537,7 @@ fn draw_panel(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::output::plot::render;
 
     fn figure_with(series: usize, name_chars: usize) -> Figure {
         let mut f = Figure::new("title");
