@@ -38,7 +38,7 @@ fn tiny_run_writes_every_output_with_its_definitions() {
     let resolved = std::fs::read_to_string(run.join("scenario.resolved.toml")).unwrap();
     let again = talus::scenario::Scenario::parse(&resolved, Path::new("resolved"))
         .expect("resolved scenario parses");
-    assert_eq!(again.numerics.h_factor, 1.2);
+    assert_eq!(again.numerics.as_ref().map(|n| n.h_factor), Some(1.2));
     assert!(
         again.structures[0].crest_width.is_some(),
         "derived default written"

@@ -63,7 +63,7 @@ pub fn converge(args: ConvergeArgs) -> Result<(), CliError> {
     let spacings = match args.dx {
         Some(v) => v,
         None => {
-            let dx = talus::scenario::Scenario::load(&args.scenario)?.numerics.dx;
+            let dx = talus::scenario::Scenario::load(&args.scenario)?.spacing();
             (0..args.levels).map(|k| dx * 2f64.powi(k as i32)).collect()
         }
     };

@@ -12,7 +12,9 @@ use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
 use talus::measure::cut::CutInfluence;
 use talus::output::summary::{Status, Summary};
-use talus::run::{RunError, RunOptions, check_directory, checkpoint_of, prepare_with, run_scene};
+use talus::run::{
+    Prepared, RunError, RunOptions, check_directory, checkpoint_of, prepare_model, run_scene,
+};
 use talus::scenario::Override;
 use talus::scenario::scene::DerivedNumerics;
 
@@ -80,7 +82,10 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     let what = format!("running {}", args.scenario.display());
     // A directory in use is refused before the scene is built (a DEM may take a while).
     check_directory(&out_dir, args.force).map_err(|e| refused(e, &what))?;
-    let scene = prepare_with(&args.scenario, &args.set)?;
+    let scene = match prepare_model(&args.scenario, &args.set)? {
+        Prepared::Slice(scene) => *scene,
+        Prepared::DepthAveraged(scene) => return run_depth_averaged_cli(&args, *scene, out_dir),
+    };
     if !args.quiet {
         say_start(&args.scenario, &scene.derived, &out_dir);
     }
@@ -94,6 +99,108 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
         no_report: args.no_report,
     };
     part.carry_out(|options, progress| run_scene(scene, options, progress))
+}
+
+/// `talus run` of a depth-averaged scene: the start-up lines, the run, the closing lines and
+/// the report.
+fn run_depth_averaged_cli(
+    args: &RunArgs,
+    scene: talus::scenario::scene::DepthAveragedScene,
+    out_dir: PathBuf,
+) -> Result<(), CliError> {
+    let what = format!("running {}", args.scenario.display());
+    if args.checkpoint_every.is_some() {
+        return Err(CliError::Input(anyhow!(
+            "--checkpoint-every: the depth-averaged model writes no checkpoints (its runs take seconds to minutes)"
+        ))
+        .context(what));
+    }
+    let d = &scene.derived;
+    if !args.quiet {
+        eprintln!("talus: {} (depth-averaged model)", args.scenario.display());
+        eprintln!(
+            "  particles {}   spacing {:.4e} m   smoothing length {:.4e} m   bed {} segments over {:.1} m   friction {}",
+            d.particles,
+            d.spacing_m,
+            d.smoothing_length_m,
+            d.bed_segments,
+            d.bed_length_m,
+            d.friction
+        );
+        for w in &d.warnings {
+            eprintln!("  warning: {w}");
+        }
+        eprintln!("  output: {}", out_dir.display());
+    }
+    let bar = progress_bar(args.quiet);
+    let bar_ref = bar.clone();
+    let mut progress = move |t: f64, t_end: f64| {
+        if let Some(b) = &bar_ref {
+            b.set_position((1000.0 * t / t_end) as u64);
+            b.set_message(format!("t = {t:.3} / {t_end} s"));
+        }
+    };
+    let options = RunOptions {
+        out_dir: out_dir.clone(),
+        threads: args.threads,
+        force: args.force,
+        interrupt: Some(interrupt_on_signals()),
+        checkpoint_every: None,
+    };
+    let outcome = talus::run::run_depth_averaged(scene, &options, &mut progress)
+        .map_err(|e| refused(e, &what))?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let s = &outcome.summary;
+    if !args.quiet {
+        eprintln!(
+            "  {}: {} steps to t = {:.4} s in {:.2} s ({:.2e} particle-steps/s, {} threads)",
+            s.stop_reason,
+            s.steps,
+            s.end_time_s,
+            s.run.wall_time_s,
+            s.run.particle_steps_per_s,
+            s.run.threads
+        );
+        eprintln!(
+            "  runout s = {:.2} m (travel angle {:.1}°), max speed {:.2} m/s, mass balance {:.1e}",
+            s.runout.runout_s_m,
+            s.runout.travel_angle_deg,
+            s.max_speed_m_s,
+            s.mass_balance.relative_error
+        );
+        for p in &s.runout.pressure_runouts {
+            eprintln!(
+                "  pressure runout {} kPa: s = {:.2} m",
+                p.threshold_kpa, p.runout_s_m
+            );
+        }
+        eprintln!("  results in {}", out_dir.display());
+    }
+    if !args.no_report {
+        let files = talus::output::report::write(&out_dir).map_err(|e| {
+            CliError::Output(
+                anyhow::Error::new(e)
+                    .context(format!("drawing the report of {}", out_dir.display())),
+            )
+        })?;
+        if !args.quiet {
+            eprintln!("  report: {}", files.html.display());
+        }
+    }
+    match (&s.error, s.status) {
+        (Some(e), _) => Err(CliError::Stopped(anyhow!(
+            "the run stopped: {e}\n  everything written until then is kept in {}",
+            out_dir.display()
+        ))),
+        (None, Status::Interrupted) => Err(CliError::Interrupted(anyhow!(
+            "the run was interrupted at t = {:.4} s, before its end\n  everything until then is written in {} (summary.json: \"status\": \"interrupted\")",
+            s.end_time_s,
+            out_dir.display()
+        ))),
+        (None, _) => Ok(()),
+    }
 }
 
 /// A clap value parser: `--set KEY=VALUE`.

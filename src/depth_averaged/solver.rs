@@ -76,7 +76,7 @@ impl Default for Params {
 
 /// The 1D Wendland C2 kernel with support 2ℓ, W = (3/(4ℓ)) (1 − q/2)⁴ (2q + 1), q = |ξ|/ℓ
 /// (Wendland 1995; ∫W dξ = 1).
-fn kernel(r: Real, ell: Real) -> Real {
+pub(crate) fn kernel(r: Real, ell: Real) -> Real {
     let q = r.abs() / (2.0 * ell);
     if q >= 1.0 {
         return 0.0;
@@ -316,7 +316,8 @@ impl DepthAveraged {
                 let i = order[k];
                 let (theta, _, pi, ci) = local[i];
                 let mut a = g * theta.sin();
-                for w in self.window(&order, k, reach) {
+                // A pair interacts within ℓᵢ + ℓⱼ ≤ ℓᵢ + ℓ_max.
+                for w in self.window(&order, k, 0.5 * (c.ell[i] + reach)) {
                     let j = order[w];
                     if j == i {
                         continue;

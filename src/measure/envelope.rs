@@ -38,7 +38,12 @@ impl Envelopes {
     /// Bins of width `ds` (m) over the solver's profile, of a material of density `density`
     /// (kg/m³).
     pub fn new(solver: &Solver, ds: Real, density: Real) -> Self {
-        let (s0, s1) = solver.walls().profile().s_range();
+        Self::over(solver.walls().profile().s_range(), ds, density)
+    }
+
+    /// Bins of width `ds` (m) over the chainage range `(s0, s1)` (m), of a material of density
+    /// `density` (kg/m³), that nothing has passed yet.
+    pub fn over((s0, s1): (Real, Real), ds: Real, density: Real) -> Self {
         let n = ((s1 - s0) / ds).ceil().max(1.0) as usize;
         Self {
             s0,

@@ -9,12 +9,15 @@
 //! - [`crest`]: how high the flow runs up a structure, and the mass beyond its crest.
 //! - [`dead_zone`]: near-rest material against a structure: its length and height.
 //! - [`velocity_profile`]: velocity profiles normal to the bed at stations.
+//! - [`depth_averaged`](mod@depth_averaged): the depth-averaged model's flow at points of the bed,
+//!   its time series and its envelopes.
 //! - [`cut`]: whether cutting the profile (`terrain.keep`) influenced the run.
 
 pub mod column;
 pub mod crest;
 pub mod cut;
 pub mod dead_zone;
+pub mod depth_averaged;
 pub mod envelope;
 pub mod flow;
 pub mod impact;

@@ -14,6 +14,32 @@ use crate::terrain::profile::Profile;
 /// The file's name in the run directory.
 pub const FILE: &str = "envelopes.csv";
 
+/// What the envelopes were made from, for the file's header: one line each.
+pub struct Definitions {
+    /// Of what and when the envelopes were taken.
+    pub source: String,
+    /// `max_mean_speed_m_s`.
+    pub mean_speed: String,
+    /// `max_speed_m_s`.
+    pub speed: String,
+    /// `max_depth_m`.
+    pub depth: String,
+}
+
+impl Definitions {
+    /// The vertical slice's.
+    pub fn slice() -> Self {
+        Self {
+            source: format!(
+                "over the whole run, at every output time, of material particles (at least {MATERIAL_NEIGHBOURS} neighbours within 2h)"
+            ),
+            mean_speed: "largest depth-averaged speed seen in the bin: |sum m_i u_i| / sum m_i over its material particles at one instant (m/s); 0 where no material passed".into(),
+            speed: "largest particle speed seen in the bin (m/s); 0 where no material passed".into(),
+            depth: "largest flow depth normal to the bed seen in the bin: height of a particle centre above the bed, normal to it, plus half a particle spacing (m); 0 where no material passed".into(),
+        }
+    }
+}
+
 /// Writes one row per chainage bin of `e` on `profile`; the `x_m` and `y_m` columns when
 /// `map` places the path on the map.
 pub fn write(
@@ -22,11 +48,19 @@ pub fn write(
     profile: &Profile,
     map: Option<&MapPath>,
 ) -> Result<(), OutputError> {
+    write_defined(path, e, profile, map, &Definitions::slice())
+}
+
+/// As [`write`], with the header's definitions `d` of a model other than the slice.
+pub fn write_defined(
+    path: &Path,
+    e: &Envelopes,
+    profile: &Profile,
+    map: Option<&MapPath>,
+    d: &Definitions,
+) -> Result<(), OutputError> {
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# talus envelopes over the whole run, at every output time, of material particles (at least {MATERIAL_NEIGHBOURS} neighbours within 2h)"
-    );
+    let _ = writeln!(s, "# talus envelopes {}", d.source);
     let _ = writeln!(
         s,
         "# s_m: centre of a chainage bin {} m wide (of its part on the profile, for the last) (m)",
@@ -49,18 +83,9 @@ pub fn write(
         "# max_pressure_kpa: largest impact pressure rho*u_mean^2 seen in the bin (kPa), rho = {} kg/m^3 (material.density) and u_mean the depth-averaged speed at the same instant; 0 where no material passed",
         e.density
     );
-    let _ = writeln!(
-        s,
-        "# max_mean_speed_m_s: largest depth-averaged speed seen in the bin: |sum m_i u_i| / sum m_i over its material particles at one instant (m/s); 0 where no material passed"
-    );
-    let _ = writeln!(
-        s,
-        "# max_speed_m_s: largest particle speed seen in the bin (m/s); 0 where no material passed"
-    );
-    let _ = writeln!(
-        s,
-        "# max_depth_m: largest flow depth normal to the bed seen in the bin: height of a particle centre above the bed, normal to it, plus half a particle spacing (m); 0 where no material passed"
-    );
+    let _ = writeln!(s, "# max_mean_speed_m_s: {}", d.mean_speed);
+    let _ = writeln!(s, "# max_speed_m_s: {}", d.speed);
+    let _ = writeln!(s, "# max_depth_m: {}", d.depth);
     let map_columns = if map.is_some() { "x_m,y_m," } else { "" };
     let _ = writeln!(
         s,

@@ -8,6 +8,8 @@
 //! - [`dead_zones`] writes `dead_zones.csv`.
 //! - [`crest`](mod@crest) writes `crest.csv`.
 //! - [`velocity_profiles`] writes `velocity_profiles.csv`.
+//! - [`depth_averaged`](mod@depth_averaged) writes a depth-averaged run's `timeseries.csv`,
+//!   `hydrographs.csv`, `snapshots/column_NNNNN.csv` and `summary.json`.
 //! - [`summary`] writes `summary.json` and reads it back.
 //! - [`vtk`] writes particle snapshots `snapshots/particles_NNNNN.vtp` and the `particles.pvd`
 //!   collection that ParaView opens.
@@ -25,6 +27,7 @@ pub mod along_path;
 pub mod atomic;
 pub mod crest;
 pub mod dead_zones;
+pub mod depth_averaged;
 pub mod envelopes;
 pub mod face_pressure;
 pub mod plot;

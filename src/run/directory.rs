@@ -39,6 +39,8 @@ const WRITTEN: &[&str] = &[
     "particles.pvd",
     "checkpoint.bin",
     "snapshots/particles_*.vtp",
+    crate::output::depth_averaged::HYDROGRAPHS,
+    "snapshots/column_*.csv",
     "report.html",
     "plots/*.png",
     "plots/*.svg",
@@ -233,6 +235,20 @@ impl RunDirectory {
     }
 }
 
+/// Claims the directory `path` for a run of a model without particle snapshots in VTK (see
+/// [`claim`]) and writes the resolved scenario; returns it.
+pub(super) fn claim_resolved(
+    path: &Path,
+    scenario: &Scenario,
+    origin: Origin,
+    force: bool,
+) -> Result<Resolved, RunError> {
+    claim(path, force)?;
+    let resolved = Resolved::new(scenario, origin, path)?;
+    resolved.write(path)?;
+    Ok(resolved)
+}
+
 /// Whether the directory `path` is free for a run: `true` when it is missing or empty, `false`
 /// when it holds files and `force` is set; [`RunError::NotEmpty`] when it holds files and
 /// `force` is not. Nothing is changed.
@@ -392,6 +408,25 @@ mod tests {
             crate::output::summary::Status::Interrupted
         );
         crate::output::report::write(dir.path()).unwrap();
+        // And a depth-averaged run, whose files are partly its own.
+        let other = tempfile::tempdir().unwrap();
+        let source = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/scenes/every_output_depth_averaged.toml");
+        let scenario = Scenario::load(&source).unwrap();
+        let scene = crate::scenario::scene::DepthAveragedScene::build(scenario, &source).unwrap();
+        let options = RunOptions {
+            out_dir: other.path().to_path_buf(),
+            interrupt: None,
+            ..options
+        };
+        crate::run::run_depth_averaged(scene, &options, &mut |_, _| {}).unwrap();
+        crate::output::report::write(other.path()).unwrap();
+        let averaged = files(other.path());
+        for file in &averaged {
+            assert!(is_written(file), "{file} is written but not on WRITTEN");
+        }
+        claim(other.path(), true).unwrap();
+        assert_eq!(files(other.path()), Vec::<String>::new());
         let written = files(dir.path());
         for file in &written {
             assert!(is_written(file), "{file} is written but not on WRITTEN");
@@ -400,7 +435,7 @@ mod tests {
         }
         for pattern in WRITTEN {
             assert!(
-                written.iter().any(|f| matches(pattern, f)),
+                written.iter().chain(&averaged).any(|f| matches(pattern, f)),
                 "{pattern} is on WRITTEN but the scene wrote no such file: {written:?}"
             );
         }

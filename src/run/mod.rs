@@ -21,6 +21,7 @@
 //! ends; `summarise` makes the summary. The solver knows nothing of files.
 
 mod checkpoint;
+mod depth_averaged;
 mod directory;
 mod observers;
 mod stop;
@@ -34,6 +35,7 @@ use std::time::Instant;
 
 pub use self::checkpoint::CheckpointError;
 use self::checkpoint::{Checkpoint, Place, Schedule};
+pub use self::depth_averaged::{DepthAveragedOutcome, is_depth_averaged_run, run_depth_averaged};
 use self::directory::RunDirectory;
 use self::observers::Observers;
 use self::stop::{Output, Stop, StopReason};
@@ -43,6 +45,8 @@ use crate::measure::FlowRecord;
 use crate::output::resolved::{Origin, Resolved};
 use crate::output::summary::{Status, Summary};
 use crate::output::{OutputError, Tables};
+use crate::scenario::scene::DepthAveragedScene;
+use crate::scenario::schema::Runs;
 use crate::scenario::{Override, Scenario, ScenarioError, Scene};
 use crate::sph::{Solver, SolverError};
 
@@ -134,6 +138,36 @@ pub fn prepare_with(path: &Path, overrides: &[Override]) -> Result<Scene, Scenar
     let mut scene = Scene::build(scenario, path)?;
     scene.overrides = overrides.to_vec();
     Ok(scene)
+}
+
+/// A scene of the model the scenario runs (its `model`, `auto` decided).
+#[derive(Debug)]
+pub enum Prepared {
+    /// The vertical slice.
+    Slice(Box<Scene>),
+    /// The depth-averaged model.
+    DepthAveraged(Box<DepthAveragedScene>),
+}
+
+/// Loads a scenario file with `overrides` set in it and builds the scene of the model it runs.
+pub fn prepare_model(path: &Path, overrides: &[Override]) -> Result<Prepared, ScenarioError> {
+    let scenario = Scenario::load_with(path, overrides)?;
+    let runs = scenario.runs().map_err(|message| ScenarioError::Invalid {
+        path: path.to_path_buf(),
+        message,
+    })?;
+    Ok(match runs {
+        Runs::Slice => {
+            let mut scene = Scene::build(scenario, path)?;
+            scene.overrides = overrides.to_vec();
+            Prepared::Slice(Box::new(scene))
+        }
+        Runs::DepthAveraged => {
+            let mut scene = DepthAveragedScene::build(scenario, path)?;
+            scene.overrides = overrides.to_vec();
+            Prepared::DepthAveraged(Box::new(scene))
+        }
+    })
 }
 
 /// Runs `scene` quietly into `dir`, a folder of the caller's own (a study's or a validation

@@ -142,7 +142,11 @@ impl StructureObservers {
         let rest_speed = scenario
             .measure
             .rest_speed
-            .or(scenario.material.rheology.critical_speed())
+            .or(scenario
+                .material
+                .rheology
+                .as_ref()
+                .and_then(|r| r.critical_speed()))
             .unwrap_or(DEFAULT_REST_SPEED);
         let structure_tables = if plans.is_empty() {
             None

@@ -122,6 +122,16 @@ fn map_points(end: &Ending, runout: &Runout, map: &MapPath) -> MapPoints {
             .unwrap_or_else(|| format!("structure {}", k + 1));
         named.push(("structure", name, st.s));
     }
+    on_map(map, named, profile)
+}
+
+/// The points `named` (kind, name, chainage) on `map`, with the ground of `profile`; a point
+/// off the map is left out.
+pub(super) fn on_map(
+    map: &MapPath,
+    named: Vec<(&str, String, Real)>,
+    profile: &crate::terrain::profile::Profile,
+) -> MapPoints {
     let points = named
         .into_iter()
         .filter_map(|(kind, name, s)| {

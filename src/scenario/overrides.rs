@@ -325,7 +325,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(s.end.time, 2.0);
-        assert!(s.numerics.gradient_correction);
+        assert!(s.numerics.as_ref().is_some_and(|n| n.gradient_correction));
         // The second override brings the error: it is named, as given.
         match applied(&scene(true), &["end.time=2", "numerics.dx=true"]) {
             Err(ScenarioError::Override { given, message, .. }) => {

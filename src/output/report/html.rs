@@ -66,7 +66,7 @@ pub(super) fn html(
 
 /// The page's style, on screen and in print ("print to PDF" gives an A4 report: no page
 /// breaks inside a table, figure or list, the resolved scenario wrapped rather than cut).
-const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;line-height:1.4}\
+pub(super) const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;line-height:1.4}\
 table{border-collapse:collapse;margin:1em 0}\
 td,th{border:1px solid #bbb;padding:3px 8px;text-align:left;vertical-align:top}\
 figure{margin:1.5em 0}figure img{max-width:100%;height:auto}\
@@ -454,7 +454,7 @@ fn json(v: &impl Serialize) -> Value {
 }
 
 /// A JSON value as HTML: an object as a two-column table (nested objects inline).
-fn kv(v: &Value) -> String {
+pub(super) fn kv(v: &Value) -> String {
     match v {
         Value::Object(m) => {
             let mut s = String::from("<table>");

@@ -9,6 +9,7 @@
 //! Its parts: `table`, the CSV tables as read back ([`Table`]); `snapshots`, the particle
 //! snapshots and the scene's walls; `plots`, the charts; `html`, the page.
 
+mod depth_averaged;
 mod html;
 mod plots;
 mod snapshots;
@@ -72,15 +73,33 @@ pub struct ReportFiles {
 
 /// Makes the plots and `report.html` of the run in `dir`.
 pub fn write(dir: &Path) -> Result<ReportFiles, ReportError> {
+    let text = read_text(&dir.join("summary.json"))?;
+    if crate::output::depth_averaged::is_depth_averaged(&text) {
+        return depth_averaged::write(dir, &text);
+    }
     let summary = read_summary(&dir.join("summary.json"))?;
     let resolved_path = dir.join("scenario.resolved.toml");
     let resolved = read_text(&resolved_path)?;
     let tables = plots::Tables::read(dir)?;
+    let plots = plots::plots(dir, &resolved_path, &tables, &summary.structures)?;
+    let (files, figures) = write_plots(dir, plots)?;
+    let html = html::html(&summary, &resolved, &figures, tables.probes.as_ref());
+    let html_path = dir.join("report.html");
+    super::atomic::write(&html_path, html)?;
+    Ok(ReportFiles {
+        html: html_path,
+        plots: files,
+    })
+}
+
+/// Writes each plot into `dir/plots/` as SVG and PNG; returns their stems and their figures
+/// for the page, in order.
+fn write_plots(dir: &Path, plots: Vec<plots::Plot>) -> Result<(Vec<PathBuf>, String), ReportError> {
     let plots_dir = dir.join("plots");
     std::fs::create_dir_all(&plots_dir).map_err(OutputError::at(&plots_dir))?;
     let mut files = Vec::new();
     let mut figures = String::new();
-    for plot in plots::plots(dir, &resolved_path, &tables, &summary.structures)? {
+    for plot in plots {
         let path = plots_dir.join(&plot.stem);
         plot.chart.write(&path)?;
         let png = std::fs::read(path.with_extension("png")).map_err(|e| ReportError::Read {
@@ -91,13 +110,7 @@ pub fn write(dir: &Path) -> Result<ReportFiles, ReportError> {
         figures.push('\n');
         files.push(path);
     }
-    let html = html::html(&summary, &resolved, &figures, tables.probes.as_ref());
-    let html_path = dir.join("report.html");
-    super::atomic::write(&html_path, html)?;
-    Ok(ReportFiles {
-        html: html_path,
-        plots: files,
-    })
+    Ok((files, figures))
 }
 
 /// Reads `summary.json`; an error names the file and where serde stopped.
@@ -116,7 +129,7 @@ pub(crate) fn read_summary(path: &Path) -> Result<Summary, ReportError> {
 }
 
 /// A file of the run as text.
-fn read_text(path: &Path) -> Result<String, ReportError> {
+pub(super) fn read_text(path: &Path) -> Result<String, ReportError> {
     std::fs::read_to_string(path).map_err(|e| ReportError::Read {
         path: path.to_path_buf(),
         message: e.to_string(),

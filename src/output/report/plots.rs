@@ -16,7 +16,7 @@ pub(super) struct Plot {
 }
 
 impl Plot {
-    fn new(stem: impl Into<String>, caption: impl Into<String>, chart: Chart) -> Self {
+    pub(super) fn new(stem: impl Into<String>, caption: impl Into<String>, chart: Chart) -> Self {
         Self {
             stem: stem.into(),
             caption: caption.into(),
@@ -334,7 +334,7 @@ fn profile_plot(profiles: &Table) -> Plot {
 }
 
 /// The largest speed and flow depth along the path.
-fn envelope_plots(env: &Table) -> Vec<Plot> {
+pub(super) fn envelope_plots(env: &Table) -> Vec<Plot> {
     let mut v = Chart::new(
         "Largest speed along the path",
         "chainage s (m)",

@@ -30,7 +30,7 @@ pub(super) fn check_placement(
     range: (Real, Real),
     src: Source,
 ) -> Result<Vec<String>, ScenarioError> {
-    let dx = scenario.numerics.dx;
+    let dx = scenario.slice_numerics().map_err(|m| src.invalid(m))?.dx;
     let mut warnings = Vec::new();
     for (k, r) in scenario.releases.iter().enumerate() {
         let key = format!("release[{}]", k + 1);
@@ -103,7 +103,10 @@ pub(super) fn check_inlet_speed(
     let Some(f) = inflow else {
         return Ok(Vec::new());
     };
-    let c = scenario.numerics.sound_speed;
+    let c = scenario
+        .slice_numerics()
+        .map_err(|m| src.invalid(m))?
+        .sound_speed;
     let mach = f.speed_m_s / c;
     if mach >= 1.0 {
         return Err(src.invalid(format!(

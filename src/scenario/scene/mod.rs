@@ -22,6 +22,7 @@ use crate::terrain::walls::Walls;
 use walls::Footprint;
 
 mod admissible;
+mod depth_averaged;
 mod inflow;
 mod particles;
 mod probes;
@@ -30,6 +31,7 @@ mod solver;
 mod terrain;
 mod walls;
 
+pub use depth_averaged::{DepthAveragedDerived, DepthAveragedScene};
 pub use inflow::InflowDerived;
 pub use size::{BYTES_PER_PARTICLE, MAX_PROFILE_BINS};
 pub use terrain::{DemProfile, ReleaseDerived, TerrainCut};
@@ -109,7 +111,14 @@ impl Scene {
         // Scenario → terrain.
         let terrain = terrain::Terrain::build(&mut scenario, src)?;
         let profile = &terrain.profile;
-        let numerics = scenario.numerics.clone();
+        let numerics = scenario
+            .slice_numerics()
+            .map_err(|m| src.invalid(m))?
+            .clone();
+        let rheology = scenario
+            .slice_rheology()
+            .map_err(|m| src.invalid(m))?
+            .clone();
         let (dx, h) = (numerics.dx, numerics.h());
         let support = 2.0 * h;
         // Sizes and placements checked before anything is allocated.
@@ -153,7 +162,7 @@ impl Scene {
         let (solver, inflow) = solver::build(
             &mut scenario,
             terrain.period,
-            numerics,
+            (numerics, &rheology),
             walls,
             domain,
             particles,

@@ -68,7 +68,8 @@ pub(super) fn check_particles(
     profile: &Profile,
     src: Source,
 ) -> Result<u64, ScenarioError> {
-    let dx = scenario.numerics.dx;
+    let numerics = scenario.slice_numerics().map_err(|m| src.invalid(m))?;
+    let dx = numerics.dx;
     let limit = scenario.guards.max_particles;
     let mut total: Real = 0.0;
     let mut largest = (String::new(), 0.0);
@@ -90,7 +91,7 @@ pub(super) fn check_particles(
         }
         // The inlet's buffer, rows across the depth by a kernel support and a spacing along
         // the bed, is filled at the start.
-        let columns = (2.0 * scenario.numerics.h() / dx).ceil() + 1.0;
+        let columns = (2.0 * numerics.h() / dx).ceil() + 1.0;
         let buffer = super::inflow::inlet_rows(f.thickness, dx) as Real * columns;
         total += buffer;
         if buffer > largest.1 {

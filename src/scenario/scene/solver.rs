@@ -38,7 +38,7 @@ pub(super) fn domain(
 pub(super) fn build(
     scenario: &mut Scenario,
     period: Option<(Real, Real, Real)>,
-    numerics: Numerics,
+    (numerics, rheology): (Numerics, &RheologyConfig),
     walls: Walls,
     domain: Domain,
     particles: Particles,
@@ -49,19 +49,17 @@ pub(super) fn build(
         numerics,
         scenario.guards.clone(),
         scenario.material.density,
-        scenario.material.rheology.build(),
+        rheology.build(),
         walls,
         domain,
         particles,
     );
     if let Some(c) = scenario.channel.as_mut() {
-        let angle = *c
-            .wall_friction_angle
-            .get_or_insert(match &scenario.material.rheology {
-                RheologyConfig::MohrCoulomb(m) => m.friction_angle,
-                RheologyConfig::MuI(m) => m.static_angle,
-                _ => 20.0,
-            });
+        let angle = *c.wall_friction_angle.get_or_insert(match rheology {
+            RheologyConfig::MohrCoulomb(m) => m.friction_angle,
+            RheologyConfig::MuI(m) => m.static_angle,
+            _ => 20.0,
+        });
         solver.set_side_walls(c.width, deg(angle).tan());
     }
     if let (Some((x0, length, _)), Some(p)) = (period, &scenario.periodic) {

@@ -135,7 +135,13 @@ impl Terrain {
         let mut map = None;
         let mut grid = None;
         let profile = if let Some((x0, length, z)) = period {
-            periodic_strip(&scenario.numerics, x0, length, z, src)?
+            periodic_strip(
+                scenario.slice_numerics().map_err(|m| src.invalid(m))?,
+                x0,
+                length,
+                z,
+                src,
+            )?
         } else if let Some(points) = &t.points {
             let pts: Vec<(Real, Real)> = points.iter().map(|p| (p[0], p[1])).collect();
             Profile::new(&pts, "terrain.points").map_err(|e| src.terrain(e))?
@@ -152,7 +158,7 @@ impl Terrain {
                 .map_err(|e| src.terrain(e))?;
             profile
         } else if let (Some(dem), Some(path)) = (&t.dem, &t.path) {
-            let made = from_dem(dem, path, t, scenario.numerics.dx, src)?;
+            let made = from_dem(dem, path, t, scenario.spacing(), src)?;
             dem_profile = Some(made.dem_profile);
             path_samples = made.samples;
             map = Some(made.line);

@@ -3,7 +3,7 @@
 //! every message names the key, the value and what was expected.
 
 use super::{
-    ChannelConfig, EndCondition, InflowConfig, PeriodicConfig, Release, Scenario, Station,
+    ChannelConfig, EndCondition, InflowConfig, PeriodicConfig, Release, Runs, Scenario, Station,
     Structure, TerrainConfig,
 };
 use crate::math::Real;
@@ -12,11 +12,34 @@ use crate::terrain::walls::BedFriction;
 impl Scenario {
     /// Checks every value that the schema alone cannot; the message names the key.
     pub fn validate(&self) -> Result<(), String> {
+        let runs = self.runs()?;
         check_terrain(&self.terrain)?;
         positive("material.density", self.material.density)?;
-        self.material.rheology.validate()?;
+        match (&self.material.rheology, runs) {
+            (Some(r), _) => r.validate()?,
+            (None, Runs::Slice) => {
+                return Err("material.rheology: required by the slice model".into());
+            }
+            (None, Runs::DepthAveraged) => {}
+        }
         check_friction("bed.friction", &self.bed.friction)?;
-        self.numerics.validate()?;
+        if let Some(n) = &self.numerics {
+            n.validate()?;
+        }
+        if let Some(d) = &self.depth_averaged {
+            d.validate()?;
+            if let Some(n) = &self.numerics
+                && n.gravity != d.gravity
+            {
+                return Err(format!(
+                    "depth_averaged.gravity = {} m/s² disagrees with numerics.gravity = {} m/s²: both models run in one gravity",
+                    d.gravity, n.gravity
+                ));
+            }
+        }
+        if runs == Runs::DepthAveraged {
+            self.check_depth_averaged()?;
+        }
         if self.releases.is_empty() && self.inflow.is_none() {
             return Err("expected at least one [[release]] block or an [inflow]".into());
         }
@@ -24,7 +47,7 @@ impl Scenario {
             check_inflow(f)?;
         }
         for (k, st) in self.stations.iter().enumerate() {
-            check_station(&format!("station[{}]", k + 1), st)?;
+            check_station(&format!("station[{}]", k + 1), st, runs)?;
         }
         if let Some(v) = self.measure.rest_speed {
             positive("measure.rest_speed", v)?;
@@ -57,6 +80,60 @@ impl Scenario {
             ));
         }
         self.guards.validate()?;
+        Ok(())
+    }
+
+    /// What the depth-averaged model has no form for is refused, not dropped: a key that
+    /// would do nothing is named.
+    fn check_depth_averaged(&self) -> Result<(), String> {
+        let model = "the depth-averaged model";
+        if self.bed.friction == BedFriction::NoSlip {
+            return Err(format!(
+                "bed.friction: kind = \"no_slip\" has no form in {model}; give `none`, `coulomb` or `voellmy`"
+            ));
+        }
+        let refused: [(&str, bool, &str); 6] = [
+            (
+                "inflow",
+                self.inflow.is_some(),
+                "it starts from release blocks",
+            ),
+            (
+                "periodic",
+                self.periodic.is_some(),
+                "it runs on the profile as given",
+            ),
+            (
+                "channel",
+                self.channel.is_some(),
+                "it runs per metre of width",
+            ),
+            (
+                "structure",
+                !self.structures.is_empty(),
+                "what a structure sees needs the slice (model = \"slice\")",
+            ),
+            (
+                "terrain.upstream_wall",
+                self.terrain.upstream_wall.is_some(),
+                "its ends are open",
+            ),
+            (
+                "terrain.downstream_wall",
+                self.terrain.downstream_wall.is_some(),
+                "its ends are open",
+            ),
+        ];
+        for (key, given, why) in refused {
+            if given {
+                return Err(format!("{key}: not available in {model}: {why}"));
+            }
+        }
+        if self.end.steady_window.is_some() {
+            return Err(format!(
+                "end.steady_window: not available in {model}; end it at rest (end.rest_speed) or at end.time"
+            ));
+        }
         Ok(())
     }
 
@@ -187,7 +264,7 @@ fn check_inflow(f: &InflowConfig) -> Result<(), String> {
     Ok(())
 }
 
-fn check_station(key: &str, st: &Station) -> Result<(), String> {
+fn check_station(key: &str, st: &Station, runs: Runs) -> Result<(), String> {
     if !st.s.is_finite() {
         return Err(format!(
             "{key}.s must be a finite chainage in m, got {}",
@@ -208,6 +285,22 @@ fn check_station(key: &str, st: &Station) -> Result<(), String> {
     }
     if let Some(w) = st.half_width {
         positive(&format!("{key}.half_width"), w)?;
+    }
+    if runs == Runs::DepthAveraged {
+        // A depth-averaged station records its hydrograph at every output time; it has no
+        // velocity profile through the depth to take at times or average over a window.
+        for (name, given) in [
+            ("times", !st.times.is_empty()),
+            ("window", st.window.is_some()),
+            ("half_width", st.half_width.is_some()),
+        ] {
+            if given {
+                return Err(format!(
+                    "{key}.{name}: the depth-averaged model has no velocity profile through the depth; its station records the hydrograph h, u, q at every output time"
+                ));
+            }
+        }
+        return Ok(());
     }
     if st.times.is_empty() && st.window.is_none() {
         return Err(format!(

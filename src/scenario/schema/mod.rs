@@ -12,6 +12,9 @@ use crate::sph::rheology::RheologyConfig;
 use crate::terrain::walls::BedFriction;
 
 mod check;
+mod model;
+
+pub use model::{DepthAveragedConfig, Model, Runs};
 
 /// A whole scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -20,6 +23,10 @@ pub struct Scenario {
     /// Free text naming the scene. Default: empty.
     #[serde(default)]
     pub title: String,
+    /// The model that runs the scene: `"slice"`, `"depth_averaged"` or `"auto"` (the one the
+    /// scenario configures; see [`Model::Auto`]). Default `"auto"`.
+    #[serde(default)]
+    pub model: Model,
     /// The terrain profile and its end walls.
     pub terrain: TerrainConfig,
     /// The flowing material.
@@ -27,8 +34,12 @@ pub struct Scenario {
     /// The bed's tangential behaviour.
     #[serde(default)]
     pub bed: Bed,
-    /// Numerical parameters.
-    pub numerics: Numerics,
+    /// Numerical parameters of the vertical slice (`[numerics]`). Required by the slice.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub numerics: Option<Numerics>,
+    /// The depth-averaged model (`[depth_averaged]`). Required by it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth_averaged: Option<DepthAveragedConfig>,
     /// Release blocks (`[[release]]`); at least one unless an inflow feeds the scene.
     #[serde(default, rename = "release")]
     pub releases: Vec<Release>,
@@ -129,8 +140,11 @@ pub struct TerrainConfig {
 pub struct Material {
     /// Reference density ρ₀ (kg/m³). Required. Table 1: 1500.
     pub density: Real,
-    /// The rheology (`[material.rheology]`, `kind = "mohr_coulomb"` or `"newtonian"`).
-    pub rheology: RheologyConfig,
+    /// The rheology (`[material.rheology]`, `kind = "mohr_coulomb"`, `"mu_i"`,
+    /// `"herschel_bulkley"` or `"newtonian"`). Required by the slice; the depth-averaged model
+    /// has the bed's friction instead.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rheology: Option<RheologyConfig>,
 }
 
 /// The bed (`[bed]`).

@@ -1,0 +1,221 @@
+//! Which model runs a scene (`model`), and the depth-averaged model's table
+//! (`[depth_averaged]`).
+
+use serde::{Deserialize, Serialize};
+
+use super::Scenario;
+use crate::math::Real;
+
+/// The model a scenario asks for (`model`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Model {
+    /// The model the scenario configures: the slice when it has `[numerics]` and no
+    /// `[depth_averaged]`, the depth-averaged model when it has `[depth_averaged]` and no
+    /// `[numerics]`; with both, the slice for a scene with a structure (what a structure sees
+    /// needs it) and the depth-averaged model for one without (the cheaper model answers
+    /// runout). Default.
+    #[default]
+    Auto,
+    /// The vertical slice (the SPH solver of the founding paper, `[numerics]`).
+    Slice,
+    /// The depth-averaged SPH model along the bed (`[depth_averaged]`).
+    DepthAveraged,
+}
+
+/// The model that runs, once `auto` is decided.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Runs {
+    /// The vertical slice.
+    Slice,
+    /// The depth-averaged model.
+    DepthAveraged,
+}
+
+impl Runs {
+    /// Its name, as the `model` key spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Slice => "slice",
+            Self::DepthAveraged => "depth_averaged",
+        }
+    }
+}
+
+/// The depth-averaged model (`[depth_averaged]`): particles along the bed's arc length, each
+/// carrying a mass per metre of width, with the Savage–Hutter momentum balance and the bed's
+/// friction (`[bed.friction]`: `none`, `coulomb` or `voellmy`). docs/model.md has the
+/// equations.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DepthAveragedConfig {
+    /// Particle spacing along the bed at release (m). Required. A tenth of the release's
+    /// length or finer resolves its depth profile; the closed-form checks converge at
+    /// first order in it (docs/validation.md).
+    pub dx: Real,
+    /// Earth-pressure coefficient k of the depth-integrated pressure ½ k ρ g cos θ h² (–).
+    /// Default 1, the isotropic (hydrostatic) value AvaFrame's com1DFA uses.
+    #[serde(default = "one")]
+    pub earth_pressure: Real,
+    /// Smoothing length over particle spacing, η = ℓ/(m/σ) (–). Default 1.5 (the kernel's
+    /// support 2ℓ spans six particles).
+    #[serde(default = "default_h_factor")]
+    pub h_factor: Real,
+    /// Largest smoothing length over the initial one (–): where particles scatter, at a
+    /// thinning front, ℓ stops growing here. Default 50.
+    #[serde(default = "default_max_smoothing_ratio")]
+    pub max_smoothing_ratio: Real,
+    /// Courant number C of the step Δt = C min ℓ/(|u| + √(k g h cos θ)) (–), in (0, 1].
+    /// Default 0.4.
+    #[serde(default = "default_courant")]
+    pub courant: Real,
+    /// Monaghan's artificial viscosity α (–), which spreads a shock over a few smoothing
+    /// lengths. Default 0.5.
+    #[serde(default = "default_artificial_viscosity")]
+    pub artificial_viscosity: Real,
+    /// Add the bed curvature's centrifugal part u² dθ/dξ to the normal stress. Default true.
+    #[serde(default = "yes")]
+    pub curvature: bool,
+    /// Gravity g (m/s²). Default 9.81; with `[numerics]` too, both must agree.
+    #[serde(default = "default_gravity")]
+    pub gravity: Real,
+    /// Flow depth below which a bin of the envelopes and the front count as empty (m).
+    /// Default 0.01 m: a centimetre, below what a field survey of a deposit resolves.
+    #[serde(default = "default_front_depth")]
+    pub front_depth: Real,
+}
+
+fn one() -> Real {
+    1.0
+}
+fn yes() -> bool {
+    true
+}
+fn default_h_factor() -> Real {
+    1.5
+}
+fn default_max_smoothing_ratio() -> Real {
+    50.0
+}
+fn default_courant() -> Real {
+    0.4
+}
+fn default_artificial_viscosity() -> Real {
+    0.5
+}
+fn default_gravity() -> Real {
+    9.81
+}
+fn default_front_depth() -> Real {
+    0.01
+}
+
+impl DepthAveragedConfig {
+    /// The solver's parameters, for a material of density `density` (kg/m³).
+    pub fn params(&self, density: Real) -> crate::depth_averaged::Params {
+        crate::depth_averaged::Params {
+            density,
+            earth_pressure: self.earth_pressure,
+            gravity: self.gravity,
+            h_factor: self.h_factor,
+            max_smoothing_ratio: self.max_smoothing_ratio,
+            courant: self.courant,
+            artificial_viscosity: self.artificial_viscosity,
+            curvature: self.curvature,
+        }
+    }
+
+    /// Checks the ranges; the message names the key.
+    pub fn validate(&self) -> Result<(), String> {
+        let key = "depth_averaged";
+        for (name, v) in [
+            ("dx", self.dx),
+            ("earth_pressure", self.earth_pressure),
+            ("h_factor", self.h_factor),
+            ("gravity", self.gravity),
+            ("front_depth", self.front_depth),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(format!("{key}.{name} must be a positive number, got {v}"));
+            }
+        }
+        if !(self.max_smoothing_ratio >= 1.0 && self.max_smoothing_ratio.is_finite()) {
+            return Err(format!(
+                "{key}.max_smoothing_ratio must be a number ≥ 1, got {}",
+                self.max_smoothing_ratio
+            ));
+        }
+        if !(self.courant > 0.0 && self.courant <= 1.0) {
+            return Err(format!(
+                "{key}.courant must be in (0, 1], got {}",
+                self.courant
+            ));
+        }
+        if !(self.artificial_viscosity >= 0.0 && self.artificial_viscosity.is_finite()) {
+            return Err(format!(
+                "{key}.artificial_viscosity must be a number ≥ 0, got {}",
+                self.artificial_viscosity
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Scenario {
+    /// The model that runs this scenario, `auto` decided (see [`Model::Auto`]), or why none
+    /// can: the model asked for is not configured.
+    pub fn runs(&self) -> Result<Runs, String> {
+        let slice = self.numerics.is_some();
+        let averaged = self.depth_averaged.is_some();
+        match self.model {
+            Model::Slice if slice => Ok(Runs::Slice),
+            Model::Slice => Err(
+                "model = \"slice\" needs a [numerics] table (numerics.dx and numerics.sound_speed)"
+                    .into(),
+            ),
+            Model::DepthAveraged if averaged => Ok(Runs::DepthAveraged),
+            Model::DepthAveraged => Err(
+                "model = \"depth_averaged\" needs a [depth_averaged] table (depth_averaged.dx)"
+                    .into(),
+            ),
+            Model::Auto => match (slice, averaged) {
+                (true, false) => Ok(Runs::Slice),
+                (false, true) => Ok(Runs::DepthAveraged),
+                (true, true) if self.structures.is_empty() => Ok(Runs::DepthAveraged),
+                (true, true) => Ok(Runs::Slice),
+                (false, false) => Err(
+                    "expected a [numerics] table (the vertical slice) or a [depth_averaged] table (the depth-averaged model)"
+                        .into(),
+                ),
+            },
+        }
+    }
+
+    /// The particle spacing of the model that runs (m): `numerics.dx` or
+    /// `depth_averaged.dx`; NaN when neither is given (refused by validation).
+    pub fn spacing(&self) -> Real {
+        match (self.runs(), &self.numerics, &self.depth_averaged) {
+            (Ok(Runs::DepthAveraged), _, Some(d)) => d.dx,
+            (_, Some(n), _) => n.dx,
+            (_, None, Some(d)) => d.dx,
+            (_, None, None) => Real::NAN,
+        }
+    }
+}
+
+impl Scenario {
+    /// The slice's `[numerics]`, or why the slice cannot run.
+    pub fn slice_numerics(&self) -> Result<&crate::sph::Numerics, String> {
+        self.numerics.as_ref().ok_or_else(|| {
+            "the slice needs a [numerics] table (numerics.dx and numerics.sound_speed)".to_string()
+        })
+    }
+
+    /// The slice's `material.rheology`, or why the slice cannot run.
+    pub fn slice_rheology(&self) -> Result<&crate::sph::rheology::RheologyConfig, String> {
+        self.material
+            .rheology
+            .as_ref()
+            .ok_or_else(|| "material.rheology: required by the slice model".to_string())
+    }
+}
