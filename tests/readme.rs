@@ -105,6 +105,10 @@ fn every_key() -> Vec<String> {
             "rheology = { kind = \"mohr_coulomb\" }",
             "rheology = { kind = \"herschel_bulkley\", yield_stress = 100.0, consistency = 10.0 }",
         ),
+        full.replace(
+            "mass_rate = 7.0\nthickness = 0.02",
+            "hydrograph = \"hydrographs.csv\"\nstation = \"up\"",
+        ),
         include_str!("scenes/periodic_strip.toml").to_string(),
     ]
 }

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use talus::run::{RunOptions, prepare, run_scene};
+use talus::run::{Prepared, RunOptions, prepare, prepare_model, run_depth_averaged, run_scene};
 
 #[test]
 fn every_shipped_scenario_builds() {
@@ -16,17 +16,20 @@ fn every_shipped_scenario_builds() {
             continue;
         }
         // As `talus run` loads it: relative files resolved against the scenario's folder.
-        let scene = prepare(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let prepared =
+            prepare_model(&path, &[]).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         // A scene with nothing in it would "run" without showing anything.
-        assert!(
-            !scene.solver.particles().x.is_empty() || scene.derived.inflow.is_some(),
-            "{}: no particles and no inflow",
-            path.display()
-        );
+        let filled = match &prepared {
+            Prepared::Slice(scene) => {
+                !scene.solver.particles().x.is_empty() || scene.derived.inflow.is_some()
+            }
+            Prepared::DepthAveraged(scene) => !scene.model.column().is_empty(),
+        };
+        assert!(filled, "{}: no particles and no inflow", path.display());
         built.push(path);
     }
-    // The seven shipped at the time of writing; a scenario removed by mistake shows here.
-    assert!(built.len() >= 7, "{built:?}");
+    // The eleven shipped at the time of writing; a scenario removed by mistake shows here.
+    assert!(built.len() >= 11, "{built:?}");
 }
 
 /// A shipped scenario (its first `seconds`, or to its end) at 1, 2 and 4 threads: every table
@@ -37,6 +40,9 @@ fn same_at_every_thread_count(name: &str, seconds: Option<f64>) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("scenarios")
         .join(format!("{name}.toml"));
+    if name.contains("depth_averaged") {
+        return depth_averaged_same_at_every_thread_count(&path);
+    }
     let mut outputs = Vec::new();
     for threads in [1, 2, 4] {
         let mut scene = prepare(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -145,5 +151,63 @@ fn every_shipped_scenario_to_its_end_is_the_same_at_1_2_and_4_threads() {
             "{name}: the same at 1, 2 and 4 threads ({:.0} s for the three runs)",
             started.elapsed().as_secs_f64()
         );
+    }
+}
+
+/// A shipped depth-averaged scenario to its end at 1, 2 and 4 threads: its tables and
+/// snapshots byte for byte the same.
+fn depth_averaged_same_at_every_thread_count(path: &Path) {
+    let mut outputs = Vec::new();
+    for threads in [1, 2, 4] {
+        let Prepared::DepthAveraged(scene) = prepare_model(path, &[]).expect("builds") else {
+            panic!("{}: not a depth-averaged scene", path.display());
+        };
+        let dir = tempfile::tempdir().expect("temp dir");
+        let options = RunOptions {
+            out_dir: dir.path().to_path_buf(),
+            threads,
+            force: false,
+            interrupt: None,
+            checkpoint_every: None,
+        };
+        let outcome = run_depth_averaged(*scene, &options, &mut |_, _| {}).expect("runs");
+        assert!(
+            outcome.summary.error.is_none(),
+            "{:?}",
+            outcome.summary.error
+        );
+        let mut files = Vec::new();
+        for entry in walk(dir.path()) {
+            let rel = entry.strip_prefix(dir.path()).unwrap().to_path_buf();
+            if rel
+                .extension()
+                .is_some_and(|e| e == "csv" || e == "geojson")
+            {
+                files.push((rel, std::fs::read(&entry).unwrap()));
+            }
+        }
+        files.sort();
+        outputs.push(files);
+    }
+    assert!(outputs[0].len() >= 4, "{:?}", outputs[0].len());
+    for other in &outputs[1..] {
+        assert!(
+            other == &outputs[0],
+            "{}: differs across threads",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn the_shipped_depth_averaged_scenarios_are_the_same_at_1_2_and_4_threads() {
+    for path in ["avaAlr", "avaWog"] {
+        for bed in ["coulomb", "voellmy"] {
+            let name = format!("{path}_depth_averaged_{bed}");
+            let file = Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("scenarios")
+                .join(format!("{name}.toml"));
+            depth_averaged_same_at_every_thread_count(&file);
+        }
     }
 }

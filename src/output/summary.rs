@@ -619,6 +619,7 @@ pub(crate) mod tests {
                     s_m: 0.1,
                     buffer_length_m: 0.05,
                     s_end_m: 0.15,
+                    hydrograph: None,
                 }),
                 terrain_cut: Some(TerrainCut {
                     profile_m: [0.0, 2.0],

@@ -107,18 +107,23 @@ impl Stop {
         output: Option<Output>,
         interrupted: bool,
     ) -> Option<StopReason> {
+        // While an inlet still feeds the scene (a hydrograph whose flow has not come yet), an
+        // empty or resting domain is not the end.
+        let feeding = solver.inflow().is_some_and(|f| f.active(solver.time()));
         if let Some(out) = output {
             if let Some(e) = out.failure {
                 return Some(StopReason::Guard(e.to_string()));
             }
             if let Some(last) = out.records.last() {
-                let reason = self.steady(last, out.records).or_else(|| self.rest(last));
+                let reason = self
+                    .steady(last, out.records)
+                    .or_else(|| self.rest(last).filter(|_| !feeding));
                 if reason.is_some() {
                     return reason;
                 }
             }
         }
-        if solver.particles().is_empty() {
+        if solver.particles().is_empty() && !feeding {
             return Some(StopReason::Emptied);
         }
         let t_end = self.end.time;

@@ -9,6 +9,7 @@
 //! - [`inputs`]: the files a scenario reads, each with its SHA-256.
 //! - [`scene`]: scenario → profile → walls → particles → [`crate::sph::Solver`].
 
+pub mod hydrograph;
 pub mod inputs;
 pub mod overrides;
 pub mod release;

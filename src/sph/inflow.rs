@@ -11,9 +11,69 @@
 //!
 //! Mass rate per metre of width: q = ρ₀ · rows · Δx · V (kg/(s·m)), so V = q/(ρ₀ rows Δx).
 
+use serde::{Deserialize, Serialize};
+
 use crate::math::{Real, Vec2};
 use crate::sph::eos::LinearEos;
 use crate::sph::particles::Particles;
+
+/// A hydrograph at the inlet: depth and speed over time, linear between its rows and zero
+/// outside them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Hydrograph {
+    /// Times (s), strictly increasing.
+    pub t: Vec<Real>,
+    /// Flow depth normal to the bed (m), ≥ 0.
+    pub depth: Vec<Real>,
+    /// Depth-averaged speed along the bed, downhill (m/s), ≥ 0.
+    pub speed: Vec<Real>,
+}
+
+impl Hydrograph {
+    /// Depth and speed at time `t` (s): linear between rows, zero outside them.
+    pub fn at(&self, t: Real) -> (Real, Real) {
+        let n = self.t.len();
+        if n == 0 || t < self.t[0] || t > self.t[n - 1] {
+            return (0.0, 0.0);
+        }
+        let k = self.t.partition_point(|x| *x <= t).clamp(1, n - 1);
+        let (t0, t1) = (self.t[k - 1], self.t[k]);
+        let w = (t - t0) / (t1 - t0);
+        let lerp = |v: &[Real]| v[k - 1] + w * (v[k] - v[k - 1]);
+        (lerp(&self.depth), lerp(&self.speed))
+    }
+
+    /// ∫ h u dt over [0, `until`] (m³ per metre of width): the volume per metre of width
+    /// the hydrograph carries, by the trapezoidal rule between rows.
+    pub fn volume(&self, until: Real) -> Real {
+        let mut v = 0.0;
+        for k in 1..self.t.len() {
+            let (a, b) = (self.t[k - 1], self.t[k].min(until));
+            if b <= a {
+                break;
+            }
+            let q = |t: Real| {
+                let (h, u) = self.at(t);
+                h * u
+            };
+            v += 0.5 * (q(a) + q(b)) * (b - a);
+        }
+        v
+    }
+
+    /// The largest depth (m) and speed (m/s).
+    pub fn peaks(&self) -> (Real, Real) {
+        let max = |v: &[Real]| v.iter().copied().fold(0.0, Real::max);
+        (max(&self.depth), max(&self.speed))
+    }
+
+    /// The first time the depth is at least `depth` (m), if ever (s).
+    pub fn arrival(&self, depth: Real) -> Option<Real> {
+        (0..self.t.len())
+            .find(|&k| self.depth[k] >= depth)
+            .map(|k| self.t[k])
+    }
+}
 
 /// The inlet of a constant mass flow rate.
 #[derive(Clone, Debug, PartialEq)]
@@ -40,6 +100,9 @@ pub struct Inflow {
     pub until: Real,
     /// Distance of the newest column from the buffer's upstream edge (m).
     newest: Real,
+    /// The depth and speed over time, in place of a constant rate; `rows` is then the most
+    /// rows its deepest flow takes.
+    hydrograph: Option<Hydrograph>,
 }
 
 impl Inflow {
@@ -72,7 +135,53 @@ impl Inflow {
             gravity,
             until,
             newest: 0.5 * dx,
+            hydrograph: None,
         }
+    }
+
+    /// The inlet fed by `hydrograph` instead of a constant rate, from time 0 (s): each new
+    /// column takes the rows nearest the depth h(t) (none below half a row), and the buffer
+    /// moves at the speed that carries the hydrograph's discharge q = h u in them, q/(rows Δx)
+    /// (u itself where no row is). Nothing enters after its last row.
+    pub fn with_hydrograph(mut self, hydrograph: Hydrograph) -> Self {
+        let (depth, _) = hydrograph.peaks();
+        self.rows = ((depth / self.dx).round() as usize).max(1);
+        let end = hydrograph.t.last().copied().unwrap_or(0.0);
+        self.until = self.until.min(end);
+        self.hydrograph = Some(hydrograph);
+        self.speed = self.speed_at(0.0);
+        self
+    }
+
+    /// The hydrograph feeding it, if any.
+    pub fn hydrograph(&self) -> Option<&Hydrograph> {
+        self.hydrograph.as_ref()
+    }
+
+    /// Rows of a column placed at time `t` (s): all of them for a constant rate, those nearest
+    /// the hydrograph's depth otherwise (possibly none).
+    pub fn rows_at(&self, t: Real) -> usize {
+        match &self.hydrograph {
+            None => self.rows,
+            Some(h) => ((h.at(t).0 / self.dx).round() as usize).min(self.rows),
+        }
+    }
+
+    /// The buffer's speed at time `t` (s).
+    pub fn speed_at(&self, t: Real) -> Real {
+        let Some(h) = &self.hydrograph else {
+            return self.speed;
+        };
+        let (depth, u) = h.at(t);
+        match self.rows_at(t) {
+            0 => u,
+            rows => depth * u / (rows as Real * self.dx),
+        }
+    }
+
+    /// Sets the buffer's speed to that of time `t` (s), to continue a run from a checkpoint.
+    pub fn set_time(&mut self, t: Real) {
+        self.speed = self.speed_at(t);
     }
 
     /// Distance of the newest column from the buffer's upstream edge (m): what the inlet
@@ -126,31 +235,35 @@ impl Inflow {
 
     /// Fills the buffer at the start; returns the particles placed.
     pub fn fill(&mut self, particles: &mut Particles) -> usize {
+        let rows = self.rows_at(0.0);
         for c in 0..self.columns {
-            self.place_column((c as Real + 0.5) * self.dx, particles);
+            self.place_column((c as Real + 0.5) * self.dx, rows, particles);
         }
         self.newest = 0.5 * self.dx;
-        self.columns * self.rows
+        self.columns * rows
     }
 
-    /// Moves the newest column on by V Δt and places the columns that now fit behind it;
-    /// returns the particles placed.
-    pub fn advance(&mut self, dt: Real, particles: &mut Particles) -> usize {
+    /// Moves the newest column on by V Δt and places the columns that now fit behind it, with
+    /// the rows of `time` (s), the time at the step's end; then takes the speed of `time`.
+    /// Returns the particles placed.
+    pub fn advance(&mut self, dt: Real, time: Real, particles: &mut Particles) -> usize {
         self.newest += self.speed * dt;
+        let rows = self.rows_at(time);
         let mut placed = 0;
         while self.newest >= 1.5 * self.dx {
             self.newest -= self.dx;
-            self.place_column(self.newest, particles);
-            placed += self.rows;
+            self.place_column(self.newest, rows, particles);
+            placed += rows;
         }
+        self.speed = self.speed_at(time);
         placed
     }
 
-    fn place_column(&self, xi: Real, particles: &mut Particles) {
-        let depth = self.depth();
+    fn place_column(&self, xi: Real, rows: usize, particles: &mut Particles) {
+        let depth = rows as Real * self.dx;
         // Hydrostatic in the stream: P = ρ₀ (−g·n)(depth − η), ρ from the equation of state.
         let g_n = -self.gravity.dot(&self.normal);
-        for k in 0..self.rows {
+        for k in 0..rows {
             let eta = (k as Real + 0.5) * self.dx;
             let x = self.origin + self.along * xi + self.normal * eta;
             let p = self.eos.rho0 * g_n * (depth - eta);
@@ -193,7 +306,7 @@ mod tests {
         // Over 1 s the inlet places q·1 s of mass, to within one column.
         let dt = 1e-4;
         for _ in 0..10_000 {
-            f.advance(dt, &mut p);
+            f.advance(dt, 0.0, &mut p);
         }
         let placed = (p.len() - n0) as Real * f.particle_mass();
         let column = f.rows as Real * f.particle_mass();
@@ -207,7 +320,7 @@ mod tests {
         f.fill(&mut p);
         let before = p.len();
         // Just enough to place one column.
-        f.advance(1.0001 * f.dx / f.speed, &mut p);
+        f.advance(1.0001 * f.dx / f.speed, 0.0, &mut p);
         assert_eq!(p.len() - before, f.rows);
         let d = p.x[before] - f.origin;
         let xi = d.dot(&f.along);

@@ -72,7 +72,7 @@ pub(super) fn check_placement(
             )));
         }
     }
-    if let Some(f) = &scenario.inflow {
+    if let Some(f) = scenario.inflow.as_ref().filter(|f| f.hydrograph.is_none()) {
         let rows = inlet_rows(f.thickness, dx) as Real;
         let carried = rows * dx;
         if carried > 2.0 * f.thickness {

@@ -123,7 +123,8 @@ impl Scene {
         let support = 2.0 * h;
         // Sizes and placements checked before anything is allocated.
         size::check_profile_bins(profile, support, dx, src)?;
-        size::check_particles(&scenario, profile, src)?;
+        let hydrograph = inflow::read_hydrograph(&scenario, src)?;
+        size::check_particles(&scenario, profile, hydrograph.as_ref(), src)?;
         let mut warnings =
             admissible::check_placement(&scenario, profile, terrain.particle_range(), src)?;
         // The elevation range, raised by every wall, particle and inlet placed.
@@ -152,7 +153,7 @@ impl Scene {
             },
         };
         let particles = site.release_blocks(&scenario, numerics.gravity, &mut z_hi, src)?;
-        let inflow = site.inflow(&mut scenario, numerics.gravity, &mut z_hi, src)?;
+        let inflow = site.inflow(&mut scenario, hydrograph, numerics.gravity, &mut z_hi, src)?;
         let probe_floor = probes::floor(site.range.0, inflow.as_ref(), support);
         probes::place(&mut scenario, probe_floor, src)?;
         let release_top = particles::release_top(&particles, inflow.as_ref());

@@ -66,6 +66,7 @@ pub(super) fn check_structure_bins(
 pub(super) fn check_particles(
     scenario: &Scenario,
     profile: &Profile,
+    hydrograph: Option<&crate::sph::inflow::Hydrograph>,
     src: Source,
 ) -> Result<u64, ScenarioError> {
     let numerics = scenario.slice_numerics().map_err(|m| src.invalid(m))?;
@@ -84,7 +85,11 @@ pub(super) fn check_particles(
     if let Some(f) = &scenario.inflow {
         let feeding = f.until.unwrap_or(Real::INFINITY).min(scenario.end.time);
         let mass = scenario.material.density * dx * dx;
-        let n = f.rate_per_width() * feeding / mass;
+        let n = match hydrograph {
+            // Its volume per metre of width, in particles of Δx².
+            Some(h) => h.volume(feeding) / (dx * dx),
+            None => f.rate_per_width() * feeding / mass,
+        };
         total += n;
         if n > largest.1 {
             largest = ("inflow".into(), n);
@@ -92,7 +97,8 @@ pub(super) fn check_particles(
         // The inlet's buffer, rows across the depth by a kernel support and a spacing along
         // the bed, is filled at the start.
         let columns = (2.0 * numerics.h() / dx).ceil() + 1.0;
-        let buffer = super::inflow::inlet_rows(f.thickness, dx) as Real * columns;
+        let depth = hydrograph.map_or(f.thickness, |h| h.peaks().0);
+        let buffer = super::inflow::inlet_rows(depth, dx) as Real * columns;
         total += buffer;
         if buffer > largest.1 {
             largest = ("the inlet's buffer, inflow.thickness".into(), buffer);

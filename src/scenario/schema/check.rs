@@ -239,7 +239,24 @@ fn check_terrain(t: &TerrainConfig) -> Result<(), String> {
 }
 
 fn check_inflow(f: &InflowConfig) -> Result<(), String> {
+    if f.hydrograph.is_some() {
+        for (key, given) in [
+            ("mass_rate", f.mass_rate.is_some()),
+            ("total_mass_rate", f.total_mass_rate.is_some()),
+            ("width", f.width.is_some()),
+            ("thickness", !f.thickness.is_nan()),
+        ] {
+            if given {
+                return Err(format!(
+                    "inflow.{key}: give a constant inflow (mass rate and thickness) or a `hydrograph`, not both"
+                ));
+            }
+        }
+    } else if f.station.is_some() {
+        return Err("inflow.station picks a station of a `hydrograph` file; there is none".into());
+    }
     match (f.mass_rate, f.total_mass_rate, f.width) {
+        _ if f.hydrograph.is_some() => {}
         (Some(q), None, None) => positive("inflow.mass_rate", q)?,
         (None, Some(total), Some(w)) => {
             positive("inflow.total_mass_rate", total)?;
@@ -252,7 +269,9 @@ fn check_inflow(f: &InflowConfig) -> Result<(), String> {
             );
         }
     }
-    positive("inflow.thickness", f.thickness)?;
+    if f.hydrograph.is_none() {
+        positive("inflow.thickness", f.thickness)?;
+    }
     if let Some(s) = f.s
         && !s.is_finite()
     {

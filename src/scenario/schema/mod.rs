@@ -198,9 +198,9 @@ fn is_nan(v: &Real) -> bool {
     v.is_nan()
 }
 
-/// A constant mass flow rate entering the domain (`[inflow]`), fed through an inlet buffer on
-/// a straight stretch of bed (see `sph::inflow`). Give `mass_rate`, or `total_mass_rate` with
-/// `width`.
+/// A flow entering the domain (`[inflow]`), fed through an inlet buffer on a straight stretch
+/// of bed (see `sph::inflow`): a constant mass rate (`mass_rate`, or `total_mass_rate` with
+/// `width`, and `thickness`), or a `hydrograph` of depth and speed over time.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InflowConfig {
@@ -214,8 +214,18 @@ pub struct InflowConfig {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub width: Option<Real>,
     /// Stream depth at the inlet, normal to the bed (m), rounded to whole particle rows; the
-    /// inlet speed follows as V = q/(ρ₀ depth). Required.
+    /// inlet speed follows as V = q/(ρ₀ depth). Required with a mass rate.
+    #[serde(default = "nan", skip_serializing_if = "is_nan")]
     pub thickness: Real,
+    /// A hydrograph CSV (columns `t_s`, `depth_m`, `speed_m_s`; a depth-averaged run's
+    /// `hydrographs.csv` with `station`), relative to the scenario file: the depth and speed
+    /// entering over time, in place of a mass rate and thickness. Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hydrograph: Option<PathBuf>,
+    /// The station of a hydrograph file with a `station` column whose rows feed the inlet.
+    /// Default: none (the file has no such column).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub station: Option<String>,
     /// Chainage of the inlet's upstream edge (m). Default: one particle spacing below the
     /// first profile vertex.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -491,6 +501,9 @@ impl Scenario {
         .into_iter()
         .filter_map(|(key, file)| file.as_mut().map(|f| (key.to_string(), f)))
         .collect();
+        if let Some(file) = self.inflow.as_mut().and_then(|f| f.hydrograph.as_mut()) {
+            files.push(("inflow.hydrograph".to_string(), file));
+        }
         for (k, r) in self.releases.iter_mut().enumerate() {
             if let Some(file) = &mut r.polygon {
                 files.push((format!("release[{}].polygon", k + 1), file));

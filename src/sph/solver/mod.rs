@@ -435,7 +435,7 @@ impl Solver {
         if let Some(f) = self.inflow.as_mut()
             && f.active(self.time - dt)
         {
-            let placed = f.advance(dt, &mut self.particles);
+            let placed = f.advance(dt, self.time, &mut self.particles);
             self.counts.injected += placed as u64;
             self.counts.injected_mass += placed as Real * f.particle_mass();
         }

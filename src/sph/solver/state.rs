@@ -99,6 +99,10 @@ impl Solver {
             },
         });
         self.last_max_acc = state.last_max_acc;
+        // A hydrograph's inlet moves at the speed of the time it is at.
+        if let Some(f) = self.inflow.as_mut() {
+            f.set_time(self.time);
+        }
         Ok(())
     }
 }
