@@ -237,7 +237,9 @@ pub fn approach_runout(
     };
     let profile = crate::terrain::profile::Profile::from_csv_text(path.profile_csv, path.name)
         .map_err(|e| err(e.to_string()))?;
-    let bed = Bed::new(&profile);
+    // The curvature averaged as a scenario's default averages it.
+    let bed = Bed::new(&profile)
+        .with_curvature_length(crate::scenario::scene::CURVATURE_LENGTHS * path.thickness);
     let (from, to) = (bed.xi_at_s(path.release.0), bed.xi_at_s(path.release.1));
     let dx = (to - from) / n.max(1) as Real;
     let params = Params {

@@ -22,6 +22,9 @@ pub struct Bed {
     xi_mid: Vec<Real>,
     /// Inclination of each segment (rad), positive downhill (z falling as s grows).
     theta: Vec<Real>,
+    /// Length of the bed over which the curvature is averaged (m); 0: the turn between
+    /// midpoints.
+    curvature_length: Real,
 }
 
 impl Bed {
@@ -47,7 +50,24 @@ impl Bed {
             z: profile.z.clone(),
             xi_mid,
             theta,
+            curvature_length: 0.0,
         }
+    }
+
+    /// The bed with its curvature averaged over `length` (m) of bed: dθ/dξ is then
+    /// (θ(ξ + L/2) − θ(ξ − L/2))/L of the segments' own inclinations, the exact derivative of
+    /// θ's moving average over L. A profile sampled from a DEM turns at every sample by the
+    /// DEM's noise; a depth-averaged flow, whose theory holds where the bed's radius of
+    /// curvature is large against its depth, should not feel turns shorter than a few depths.
+    pub fn with_curvature_length(mut self, length: Real) -> Self {
+        self.curvature_length = length.max(0.0);
+        self
+    }
+
+    /// The inclination of the segment holding arc length `xi` (rad), the end segments'
+    /// beyond the ends.
+    fn segment_angle(&self, xi: Real) -> Real {
+        self.theta[self.segment(xi)]
     }
 
     /// Arc length of the whole bed (m).
@@ -86,6 +106,17 @@ impl Bed {
     /// The inclination θ at arc length `xi` (rad) and its derivative dθ/dξ (1/m): linear
     /// between segment midpoints (module docs).
     pub fn angle(&self, xi: Real) -> (Real, Real) {
+        let (theta, rate) = self.angle_between_midpoints(xi);
+        let l = self.curvature_length;
+        if l > 0.0 {
+            let turn = self.segment_angle(xi + 0.5 * l) - self.segment_angle(xi - 0.5 * l);
+            return (theta, turn / l);
+        }
+        (theta, rate)
+    }
+
+    /// θ linear between the segments' midpoints, and its rate (module docs).
+    fn angle_between_midpoints(&self, xi: Real) -> (Real, Real) {
         let m = &self.xi_mid;
         if xi <= m[0] {
             return (self.theta[0], 0.0);

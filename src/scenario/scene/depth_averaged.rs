@@ -21,6 +21,10 @@ use crate::terrain::walls::BedFriction;
 /// (the support 2ℓ spans six spacings at η = 1.5).
 const MIN_PARTICLES: Real = 6.0;
 
+/// The default curvature length, in release thicknesses (see
+/// `DepthAveragedConfig::curvature_length`).
+pub const CURVATURE_LENGTHS: Real = 20.0;
+
 /// Derived numbers of a depth-averaged scene, shown at the start and kept in its summary.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -94,7 +98,20 @@ impl DepthAveragedScene {
         };
         let terrain = super::terrain::Terrain::build(&mut scenario, src)?;
         let profile = terrain.profile;
-        let bed = Bed::new(&profile);
+        let thickest = scenario
+            .releases
+            .iter()
+            .map(|r| r.thickness)
+            .fold(0.0, Real::max);
+        let curvature_length = *scenario
+            .depth_averaged
+            .as_mut()
+            .map(|d| {
+                d.curvature_length
+                    .get_or_insert(CURVATURE_LENGTHS * thickest)
+            })
+            .unwrap_or(&mut 0.0);
+        let bed = Bed::new(&profile).with_curvature_length(curvature_length);
         let dx = config.dx;
         // Sizes checked before anything is allocated: particles, envelope bins, output times.
         let (s0, s1) = profile.s_range();

@@ -31,7 +31,7 @@ mod solver;
 mod terrain;
 mod walls;
 
-pub use depth_averaged::{DepthAveragedDerived, DepthAveragedScene};
+pub use depth_averaged::{CURVATURE_LENGTHS, DepthAveragedDerived, DepthAveragedScene};
 pub use inflow::InflowDerived;
 pub use size::{BYTES_PER_PARTICLE, MAX_PROFILE_BINS};
 pub use terrain::{DemProfile, ReleaseDerived, TerrainCut};

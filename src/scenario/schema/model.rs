@@ -76,6 +76,13 @@ pub struct DepthAveragedConfig {
     /// Add the bed curvature's centrifugal part u² dθ/dξ to the normal stress. Default true.
     #[serde(default = "yes")]
     pub curvature: bool,
+    /// Length of bed over which the curvature u² dθ/dξ is averaged (m). Default: twenty times
+    /// the thickest release (20 m for a 1 m release), so that the flow feels the turns of the
+    /// path and not those of a DEM's noise between samples: on avaWog the runout then agrees
+    /// within 0.1 % on profiles sampled every 2.5 and 5 m (docs/validation.md). The runout
+    /// still depends on it beyond that; docs/model.md says how much.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curvature_length: Option<Real>,
     /// Gravity g (m/s²). Default 9.81; with `[numerics]` too, both must agree.
     #[serde(default = "default_gravity")]
     pub gravity: Real,
@@ -133,6 +140,7 @@ impl DepthAveragedConfig {
             ("earth_pressure", self.earth_pressure),
             ("h_factor", self.h_factor),
             ("gravity", self.gravity),
+            ("curvature_length", self.curvature_length.unwrap_or(1.0)),
             ("front_depth", self.front_depth),
         ] {
             if !(v > 0.0 && v.is_finite()) {
