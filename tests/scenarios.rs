@@ -211,3 +211,18 @@ fn the_shipped_depth_averaged_scenarios_are_the_same_at_1_2_and_4_threads() {
         }
     }
 }
+
+#[test]
+fn the_hand_over_approach_builds_as_a_depth_averaged_scene() {
+    // Its second step reads the first's run directory, so only the first builds on a clean
+    // checkout.
+    let file =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/hand_over/avaAlr_approach.toml");
+    let Prepared::DepthAveraged(scene) = prepare_model(&file, &[]).expect("builds") else {
+        panic!("the approach runs the depth-averaged model");
+    };
+    assert_eq!(
+        scene.scenario.stations[0].name.as_deref(),
+        Some("hand-over")
+    );
+}
