@@ -192,6 +192,11 @@ fn what_the_depth_averaged_model_has_no_form_for_is_refused_naming_the_key() {
         ),
         (SLOPE.replace("dx = 1.0", "dx = 20.0"), "release[1]"),
         (SLOPE.replace("dx = 1.0", "dx = 1e-9"), "depth_averaged.dx"),
+        (SLOPE.replace("s = 620.0", "s = 2000.0"), "station[2].s"),
+        (
+            SLOPE.replace("[end]", "[measure]\nrest_speed = 0.1\n[end]"),
+            "measure.rest_speed",
+        ),
         (
             SLOPE.replace("dx = 1.0", "dx = 1.0\ncourant = 2.0"),
             "depth_averaged.courant",

@@ -152,6 +152,15 @@ impl DepthAveragedScene {
             particles += n;
             blocks.push((a, b, r.thickness));
         }
+        for (k, st) in scenario.stations.iter().enumerate() {
+            if !(s0..=s1).contains(&st.s) {
+                return Err(src.invalid(format!(
+                    "station[{}].s = {} m lies outside the profile, which runs from s = {s0} m to s = {s1} m",
+                    k + 1,
+                    st.s
+                )));
+            }
+        }
         let limit = scenario.guards.max_particles;
         if particles > limit as Real {
             return Err(src.invalid(format!(

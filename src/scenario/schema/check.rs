@@ -134,6 +134,11 @@ impl Scenario {
                 "end.steady_window: not available in {model}; end it at rest (end.rest_speed) or at end.time"
             ));
         }
+        if self.measure.rest_speed.is_some() {
+            return Err(format!(
+                "measure.rest_speed: {model} has no dead zones to measure; end a run at rest with end.rest_speed"
+            ));
+        }
         Ok(())
     }
 
