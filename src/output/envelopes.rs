@@ -51,7 +51,7 @@ pub fn write(
     write_defined(path, e, profile, map, &Definitions::slice())
 }
 
-/// As [`write`], with the header's definitions `d` of a model other than the slice.
+/// As [`write()`], with the header's definitions `d` of a model other than the slice.
 pub fn write_defined(
     path: &Path,
     e: &Envelopes,
