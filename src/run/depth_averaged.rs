@@ -12,7 +12,6 @@
 //! The model knows nothing of files: the loop steps it from one output time to the next and
 //! the measurements read it.
 
-use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -99,7 +98,7 @@ fn run_in_pool(
     };
     let rho = scenario.material.density;
     let g = config.gravity;
-    let front_depth = config.front_depth;
+    let front_depth = derived.front_depth_m;
     let tables = Tables::new(dir);
     let mut series = TableWriter::create(
         &tables,
@@ -437,10 +436,4 @@ fn map_points(map: &MapPath, runout: &Runout, profile: &Profile) -> MapPoints {
         ));
     }
     super::summarise::on_map(map, named, profile)
-}
-
-/// Whether `path` holds a depth-averaged run's summary (its `model` field says so).
-pub fn is_depth_averaged_run(path: &Path) -> bool {
-    std::fs::read_to_string(path.join("summary.json"))
-        .is_ok_and(|t| crate::output::depth_averaged::is_depth_averaged(&t))
 }

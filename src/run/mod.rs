@@ -35,7 +35,7 @@ use std::time::Instant;
 
 pub use self::checkpoint::CheckpointError;
 use self::checkpoint::{Checkpoint, Place, Schedule};
-pub use self::depth_averaged::{DepthAveragedOutcome, is_depth_averaged_run, run_depth_averaged};
+pub use self::depth_averaged::{DepthAveragedOutcome, run_depth_averaged};
 use self::directory::RunDirectory;
 use self::observers::Observers;
 use self::stop::{Output, Stop, StopReason};

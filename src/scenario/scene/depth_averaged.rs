@@ -25,6 +25,9 @@ const MIN_PARTICLES: Real = 6.0;
 /// `DepthAveragedConfig::curvature_length`).
 pub const CURVATURE_LENGTHS: Real = 20.0;
 
+/// The default front depth, as a fraction of the thickest release.
+const FRONT_DEPTH_FRACTION: Real = 0.01;
+
 /// Derived numbers of a depth-averaged scene, shown at the start and kept in its summary.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -40,6 +43,10 @@ pub struct DepthAveragedDerived {
     pub smoothing_length_m: Real,
     /// The basal friction as the model uses it.
     pub friction: String,
+    /// Depth below which a particle is not the front and a bin or station counts as empty
+    /// (m): `depth_averaged.front_depth`.
+    #[serde(deserialize_with = "crate::math::real_from_json")]
+    pub front_depth_m: Real,
     /// Profile segments (the bed's polyline).
     pub bed_segments: usize,
     /// Length of the bed along its arc (m).
@@ -103,14 +110,19 @@ impl DepthAveragedScene {
             .iter()
             .map(|r| r.thickness)
             .fold(0.0, Real::max);
-        let curvature_length = *scenario
-            .depth_averaged
-            .as_mut()
-            .map(|d| {
-                d.curvature_length
-                    .get_or_insert(CURVATURE_LENGTHS * thickest)
-            })
-            .unwrap_or(&mut 0.0);
+        // Defaults derived from the scene, written back so that the resolved scenario holds
+        // them.
+        let (curvature_length, front_depth) =
+            scenario
+                .depth_averaged
+                .as_mut()
+                .map_or((0.0, FRONT_DEPTH_FRACTION * thickest), |d| {
+                    (
+                        *d.curvature_length
+                            .get_or_insert(CURVATURE_LENGTHS * thickest),
+                        *d.front_depth.get_or_insert(FRONT_DEPTH_FRACTION * thickest),
+                    )
+                });
         let bed = Bed::new(&profile).with_curvature_length(curvature_length);
         let dx = config.dx;
         // Sizes checked before anything is allocated: particles, envelope bins, output times.
@@ -203,6 +215,7 @@ impl DepthAveragedScene {
             particles: model.column().len(),
             smoothing_length_m: config.h_factor * spacing,
             friction: describe(&friction),
+            front_depth_m: front_depth,
             bed_segments: profile.segments(),
             bed_length_m: model.bed().length(),
             dem_profile: terrain.dem_profile,

@@ -86,10 +86,11 @@ pub struct DepthAveragedConfig {
     /// Gravity g (m/s²). Default 9.81; with `[numerics]` too, both must agree.
     #[serde(default = "default_gravity")]
     pub gravity: Real,
-    /// Flow depth below which a bin of the envelopes and the front count as empty (m).
-    /// Default 0.01 m: a centimetre, below what a field survey of a deposit resolves.
-    #[serde(default = "default_front_depth")]
-    pub front_depth: Real,
+    /// Flow depth below which a particle is not the front and a bin of the envelopes or a
+    /// station counts as empty (m). Default: 1 % of the thickest release (1 cm for a 1 m
+    /// release), so that it scales with the scene under Froude similarity.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub front_depth: Option<Real>,
 }
 
 fn one() -> Real {
@@ -112,9 +113,6 @@ fn default_artificial_viscosity() -> Real {
 }
 fn default_gravity() -> Real {
     9.81
-}
-fn default_front_depth() -> Real {
-    0.01
 }
 
 impl DepthAveragedConfig {
@@ -141,7 +139,7 @@ impl DepthAveragedConfig {
             ("h_factor", self.h_factor),
             ("gravity", self.gravity),
             ("curvature_length", self.curvature_length.unwrap_or(1.0)),
-            ("front_depth", self.front_depth),
+            ("front_depth", self.front_depth.unwrap_or(1.0)),
         ] {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(format!("{key}.{name} must be a positive number, got {v}"));
