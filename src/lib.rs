@@ -27,7 +27,8 @@
 //!   snapshots, resolved scenario, profile CSV and SVG, plots as SVG and PNG in the shipped
 //!   font, the HTML report).
 //! - [`run`]: drives a scenario from start to end (its stop conditions as a type) and writes
-//!   the run directory.
+//!   the run directory; a hand-over runs the depth-averaged approach, then the slice at the
+//!   structure fed by its hydrograph.
 //! - [`bench`](mod@bench): solver throughput at several sizes and thread counts (`talus bench`).
 //! - [`compare`]: several finished runs, and along-path tables of other tools, side by side
 //!   (`talus compare`).

@@ -107,7 +107,7 @@ fn every_key() -> Vec<String> {
         ),
         full.replace(
             "mass_rate = 7.0\nthickness = 0.02",
-            "hydrograph = \"hydrographs.csv\"\nstation = \"up\"",
+            "hydrograph = \"hydrographs.csv\"\nstation = \"up\"\nhydrograph_start = 0.5",
         ),
         include_str!("scenes/periodic_strip.toml").to_string(),
     ]

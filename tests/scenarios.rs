@@ -24,6 +24,7 @@ fn every_shipped_scenario_builds() {
                 !scene.solver.particles().x.is_empty() || scene.derived.inflow.is_some()
             }
             Prepared::DepthAveraged(scene) => !scene.model.column().is_empty(),
+            Prepared::HandOver(plan) => !plan.approach.model.column().is_empty(),
         };
         assert!(filled, "{}: no particles and no inflow", path.display());
         built.push(path);
@@ -43,12 +44,45 @@ fn same_at_every_thread_count(name: &str, seconds: Option<f64>) {
     if name.contains("depth_averaged") {
         return depth_averaged_same_at_every_thread_count(&path);
     }
-    let mut outputs = Vec::new();
-    for threads in [1, 2, 4] {
+    if let Ok(Prepared::HandOver(_)) = prepare_model(&path, &[]) {
+        assert!(seconds.is_none(), "{name}: a hand-over runs to its end");
+        return hand_over_same_at_every_thread_count(&path);
+    }
+    let steps = std::cell::RefCell::new(Vec::new());
+    same_files_at_every_thread_count(&path, &["csv", "vtp"], |options| {
         let mut scene = prepare(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
         if let Some(seconds) = seconds {
             scene.scenario.end.time = seconds;
         }
+        let outcome = run_scene(scene, options, &mut |_, _| {}).expect("runs");
+        assert!(outcome.failure.is_none(), "{name}: {:?}", outcome.failure);
+        steps.borrow_mut().push(outcome.summary.steps);
+    });
+    let steps = steps.into_inner();
+    assert!(
+        steps.iter().all(|s| *s == steps[0]),
+        "{name}: steps {steps:?}"
+    );
+}
+
+/// A shipped hand-over to its end at 1, 2 and 4 threads: the approach's and the slice's
+/// tables and snapshots byte for byte the same.
+fn hand_over_same_at_every_thread_count(path: &Path) {
+    same_files_at_every_thread_count(path, &["csv", "vtp", "geojson"], |options| {
+        let Prepared::HandOver(plan) = prepare_model(path, &[]).expect("builds") else {
+            panic!("{}: not a hand-over", path.display());
+        };
+        let outcome = talus::run::run_hand_over(*plan, options).expect("runs");
+        let slice = outcome.slice.expect("the flow reaches the slice");
+        assert!(slice.failure.is_none(), "{:?}", slice.failure);
+    });
+}
+
+/// Runs `run` into a fresh directory at 1, 2 and 4 threads and checks that the files below it
+/// with one of the extensions `kinds` (at least four) are byte for byte the same.
+fn same_files_at_every_thread_count(path: &Path, kinds: &[&str], run: impl Fn(&RunOptions)) {
+    let mut outputs = Vec::new();
+    for threads in [1, 2, 4] {
         let dir = tempfile::tempdir().expect("temp dir");
         let options = RunOptions {
             out_dir: dir.path().to_path_buf(),
@@ -57,35 +91,27 @@ fn same_at_every_thread_count(name: &str, seconds: Option<f64>) {
             interrupt: None,
             checkpoint_every: None,
         };
-        let outcome = run_scene(scene, &options, &mut |_, _| {}).expect("runs");
-        assert!(outcome.failure.is_none(), "{name}: {:?}", outcome.failure);
+        run(&options);
         let mut files = Vec::new();
         for entry in walk(dir.path()) {
             let rel = entry.strip_prefix(dir.path()).unwrap().to_path_buf();
-            let keep = rel.extension().is_some_and(|e| e == "csv" || e == "vtp");
-            if keep {
+            if rel
+                .extension()
+                .is_some_and(|e| kinds.iter().any(|k| e == *k))
+            {
                 files.push((rel, std::fs::read(&entry).unwrap()));
             }
         }
         files.sort();
-        assert!(files.len() >= 3, "{name}: only {files:?} written");
-        outputs.push((threads, files, outcome.summary.steps));
+        outputs.push(files);
     }
-    let (_, base, steps) = &outputs[0];
-    for (threads, files, s) in &outputs[1..] {
-        assert_eq!(s, steps, "{name}: steps at {threads} threads");
-        assert_eq!(
-            files.len(),
-            base.len(),
-            "{name}: files at {threads} threads"
+    assert!(outputs[0].len() >= 4, "{:?}", outputs[0].len());
+    for other in &outputs[1..] {
+        assert!(
+            other == &outputs[0],
+            "{}: differs across threads",
+            path.display()
         );
-        for ((path, a), (_, b)) in base.iter().zip(files) {
-            assert!(
-                a == b,
-                "{name}: {} differs at {threads} threads",
-                path.display()
-            );
-        }
     }
 }
 
@@ -157,46 +183,17 @@ fn every_shipped_scenario_to_its_end_is_the_same_at_1_2_and_4_threads() {
 /// A shipped depth-averaged scenario to its end at 1, 2 and 4 threads: its tables and
 /// snapshots byte for byte the same.
 fn depth_averaged_same_at_every_thread_count(path: &Path) {
-    let mut outputs = Vec::new();
-    for threads in [1, 2, 4] {
+    same_files_at_every_thread_count(path, &["csv", "geojson"], |options| {
         let Prepared::DepthAveraged(scene) = prepare_model(path, &[]).expect("builds") else {
             panic!("{}: not a depth-averaged scene", path.display());
         };
-        let dir = tempfile::tempdir().expect("temp dir");
-        let options = RunOptions {
-            out_dir: dir.path().to_path_buf(),
-            threads,
-            force: false,
-            interrupt: None,
-            checkpoint_every: None,
-        };
-        let outcome = run_depth_averaged(*scene, &options, &mut |_, _| {}).expect("runs");
+        let outcome = run_depth_averaged(*scene, options, &mut |_, _| {}).expect("runs");
         assert!(
             outcome.summary.error.is_none(),
             "{:?}",
             outcome.summary.error
         );
-        let mut files = Vec::new();
-        for entry in walk(dir.path()) {
-            let rel = entry.strip_prefix(dir.path()).unwrap().to_path_buf();
-            if rel
-                .extension()
-                .is_some_and(|e| e == "csv" || e == "geojson")
-            {
-                files.push((rel, std::fs::read(&entry).unwrap()));
-            }
-        }
-        files.sort();
-        outputs.push(files);
-    }
-    assert!(outputs[0].len() >= 4, "{:?}", outputs[0].len());
-    for other in &outputs[1..] {
-        assert!(
-            other == &outputs[0],
-            "{}: differs across threads",
-            path.display()
-        );
-    }
+    });
 }
 
 #[test]
@@ -213,16 +210,12 @@ fn the_shipped_depth_averaged_scenarios_are_the_same_at_1_2_and_4_threads() {
 }
 
 #[test]
-fn the_hand_over_approach_builds_as_a_depth_averaged_scene() {
-    // Its second step reads the first's run directory, so only the first builds on a clean
-    // checkout.
-    let file =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/hand_over/avaAlr_approach.toml");
-    let Prepared::DepthAveraged(scene) = prepare_model(&file, &[]).expect("builds") else {
-        panic!("the approach runs the depth-averaged model");
+fn the_dam_scene_hands_the_approach_over_to_the_slice() {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/avaAlr_dam.toml");
+    let Prepared::HandOver(plan) = prepare_model(&file, &[]).expect("builds") else {
+        panic!("avaAlr_dam runs a hand-over");
     };
-    assert_eq!(
-        scene.scenario.stations[0].name.as_deref(),
-        Some("hand-over")
-    );
+    let station = plan.approach.scenario.stations.last().expect("a station");
+    assert_eq!(station.name.as_deref(), Some("hand-over"));
+    assert_eq!(station.s, 2450.5);
 }

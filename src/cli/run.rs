@@ -85,6 +85,7 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     let scene = match prepare_model(&args.scenario, &args.set)? {
         Prepared::Slice(scene) => *scene,
         Prepared::DepthAveraged(scene) => return run_depth_averaged_cli(&args, *scene, out_dir),
+        Prepared::HandOver(plan) => return run_hand_over_cli(&args, *plan, out_dir),
     };
     if !args.quiet {
         say_start(&args.scenario, &scene.derived, &out_dir);
@@ -115,6 +116,80 @@ fn run_depth_averaged_cli(
         ))
         .context(what));
     }
+    let outcome = depth_averaged_part(args, scene, &out_dir, args.force)?;
+    depth_averaged_ending(&outcome.summary, &out_dir)
+}
+
+/// `talus run` of a hand-over: the depth-averaged approach into `approach/`, then the slice
+/// of the kept part into the run directory, each with its closing lines and report.
+fn run_hand_over_cli(
+    args: &RunArgs,
+    plan: talus::run::HandOver,
+    out_dir: PathBuf,
+) -> Result<(), CliError> {
+    let what = format!("running {}", args.scenario.display());
+    if args.checkpoint_every.is_some() {
+        return Err(CliError::Input(anyhow!(
+            "--checkpoint-every: a hand-over's slice starts from the approach's hydrograph; run the slice alone (model = \"slice\") to checkpoint it"
+        ))
+        .context(what));
+    }
+    talus::run::claim_hand_over(&out_dir, args.force).map_err(|e| refused(e, &what))?;
+    let approach_dir = talus::run::approach_dir(&out_dir);
+    if !args.quiet {
+        eprintln!(
+            "talus: {} (hand-over: the depth-averaged model over the whole path into {}, then the slice of the kept part)",
+            args.scenario.display(),
+            approach_dir.display()
+        );
+    }
+    let talus::run::HandOver { approach, slice } = plan;
+    let outcome = depth_averaged_part(args, *approach, &approach_dir, false)?;
+    let scene = match slice.scene(&outcome, &approach_dir)? {
+        Ok(scene) => scene,
+        Err(talus::run::NoSlice::ApproachStopped(_)) => {
+            return depth_averaged_ending(&outcome.summary, &approach_dir);
+        }
+        Err(no) => {
+            if !args.quiet {
+                eprintln!("talus: {no}");
+                eprintln!("  the approach's results are in {}", approach_dir.display());
+            }
+            return Ok(());
+        }
+    };
+    if !args.quiet {
+        if let Some(h) = &scene.derived.hand_over {
+            eprintln!(
+                "talus: the slice of s = {} to {} m, fed at s = {} m from t = {} s of the approach (the flow arrives at t = {} s)",
+                h.slice_m[0], h.slice_m[1], h.station_s_m, h.slice_start_s, h.arrival_s
+            );
+        }
+        say_start(&args.scenario, &scene.derived, &out_dir);
+    }
+    let part = Part {
+        what,
+        out_dir,
+        threads: args.threads,
+        // The directory was claimed above; the approach's folder in it is the hand-over's own.
+        force: true,
+        checkpoint_every: None,
+        quiet: args.quiet,
+        no_report: args.no_report,
+    };
+    part.carry_out(|options, progress| run_scene(scene, options, progress))
+}
+
+/// A depth-averaged run into `out_dir` with its start-up lines, progress, closing lines and
+/// report.
+fn depth_averaged_part(
+    args: &RunArgs,
+    scene: talus::scenario::scene::DepthAveragedScene,
+    out_dir: &Path,
+    force: bool,
+) -> Result<talus::run::DepthAveragedOutcome, CliError> {
+    let what = format!("running {}", args.scenario.display());
+    let out_dir = out_dir.to_path_buf();
     let d = &scene.derived;
     if !args.quiet {
         eprintln!("talus: {} (depth-averaged model)", args.scenario.display());
@@ -143,7 +218,7 @@ fn run_depth_averaged_cli(
     let options = RunOptions {
         out_dir: out_dir.clone(),
         threads: args.threads,
-        force: args.force,
+        force,
         interrupt: Some(interrupt_on_signals()),
         checkpoint_every: None,
     };
@@ -189,6 +264,15 @@ fn run_depth_averaged_cli(
             eprintln!("  report: {}", files.html.display());
         }
     }
+    Ok(outcome)
+}
+
+/// How a depth-averaged run in `out_dir` ended, as `talus run` says it: a stopped or
+/// interrupted run is an error after its files are written.
+fn depth_averaged_ending(
+    s: &talus::output::depth_averaged::DepthAveragedSummary,
+    out_dir: &Path,
+) -> Result<(), CliError> {
     match (&s.error, s.status) {
         (Some(e), _) => Err(CliError::Stopped(anyhow!(
             "the run stopped: {e}\n  everything written until then is kept in {}",

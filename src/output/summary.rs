@@ -626,6 +626,17 @@ pub(crate) mod tests {
                     kept_m: [0.5, 2.0],
                 }),
                 warnings: vec!["release[1]: 2 particles through the 1 m depth".into()],
+                hand_over: Some(crate::scenario::scene::HandOverDerived {
+                    approach_dir: "approach".into(),
+                    approach_m: [0.0, 2.0],
+                    slice_m: [0.5, 2.0],
+                    station_s_m: 0.505,
+                    slice_start_s: 1.2,
+                    arrival_s: 1.3,
+                    approach_status: "completed".into(),
+                    approach_stop_reason: "at rest".into(),
+                    approach_runout_s_m: 1.9,
+                }),
             },
             run: RunInfo {
                 wall_time_s: 61.5,

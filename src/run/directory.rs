@@ -5,7 +5,9 @@
 //! the same directory.
 //!
 //! [`WRITTEN`] lists every file a run (and its report) writes there, in one place: `force`
-//! removes those and nothing else, so that a user's own file beside them survives.
+//! removes those and nothing else, so that a user's own file beside them survives. A
+//! hand-over's `approach/` is a run directory of its own inside the slice's, claimed by
+//! `super::hand_over`.
 
 use std::path::{Path, PathBuf};
 
@@ -275,7 +277,7 @@ pub(super) fn vacant(path: &Path, force: bool) -> Result<bool, RunError> {
 /// that holds anything is refused, unless `force`: then every file of [`WRITTEN`] in it (and
 /// every temporary of one, left by a process killed while writing) is removed, and the folders
 /// of the list that this leaves empty; anything else is kept.
-fn claim(path: &Path, force: bool) -> Result<(), RunError> {
+pub(super) fn claim(path: &Path, force: bool) -> Result<(), RunError> {
     std::fs::create_dir_all(path).map_err(OutputError::at(path))?;
     if vacant(path, force)? {
         return Ok(());

@@ -23,6 +23,7 @@
 mod checkpoint;
 mod depth_averaged;
 mod directory;
+mod hand_over;
 mod observers;
 mod stop;
 mod structures;
@@ -37,6 +38,9 @@ pub use self::checkpoint::CheckpointError;
 use self::checkpoint::{Checkpoint, Place, Schedule};
 pub use self::depth_averaged::{DepthAveragedOutcome, run_depth_averaged};
 use self::directory::RunDirectory;
+pub use self::hand_over::{
+    HandOver, HandOverOutcome, HandOverSlice, NoSlice, approach_dir, claim_hand_over, run_hand_over,
+};
 use self::observers::Observers;
 use self::stop::{Output, Stop, StopReason};
 use self::summarise::{Ending, run_info, summary};
@@ -147,6 +151,8 @@ pub enum Prepared {
     Slice(Box<Scene>),
     /// The depth-averaged model.
     DepthAveraged(Box<DepthAveragedScene>),
+    /// The depth-averaged approach, then the slice at the structure.
+    HandOver(Box<HandOver>),
 }
 
 /// Loads a scenario file with `overrides` set in it and builds the scene of the model it runs.
@@ -167,6 +173,7 @@ pub fn prepare_model(path: &Path, overrides: &[Override]) -> Result<Prepared, Sc
             scene.overrides = overrides.to_vec();
             Prepared::DepthAveraged(Box::new(scene))
         }
+        Runs::HandOver => Prepared::HandOver(Box::new(HandOver::build(scenario, path, overrides)?)),
     })
 }
 

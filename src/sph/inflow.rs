@@ -73,6 +73,35 @@ impl Hydrograph {
             .find(|&k| self.depth[k] >= depth)
             .map(|k| self.t[k])
     }
+
+    /// The hydrograph on a clock started at its time `start` (s): each time less `start`, the
+    /// rows before it dropped and the value at `start` put first, so that
+    /// `shifted.at(t) == self.at(start + t)` for every t ≥ 0 (up to rounding of the times).
+    pub fn started_at(&self, start: Real) -> Self {
+        let mut shifted = Self {
+            t: Vec::with_capacity(self.t.len() + 1),
+            depth: Vec::with_capacity(self.t.len() + 1),
+            speed: Vec::with_capacity(self.t.len() + 1),
+        };
+        let first = self.t.partition_point(|t| *t <= start);
+        if first > 0 && first < self.t.len() && self.t[first - 1] < start {
+            let (h, u) = self.at(start);
+            shifted.t.push(0.0);
+            shifted.depth.push(h);
+            shifted.speed.push(u);
+        }
+        let from = if first > 0 && self.t[first - 1] == start {
+            first - 1
+        } else {
+            first
+        };
+        for k in from..self.t.len() {
+            shifted.t.push(self.t[k] - start);
+            shifted.depth.push(self.depth[k]);
+            shifted.speed.push(self.speed[k]);
+        }
+        shifted
+    }
 }
 
 /// The inlet of a constant mass flow rate.
@@ -275,6 +304,35 @@ impl Inflow {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_hydrograph_started_later_reads_the_same_values_on_its_own_clock() {
+        use super::Hydrograph;
+        let h = Hydrograph {
+            t: vec![0.0, 1.0, 3.0, 4.0],
+            depth: vec![0.0, 0.5, 1.5, 0.0],
+            speed: vec![0.0, 2.0, 6.0, 0.0],
+        };
+        for start in [0.0, 0.25, 1.0, 2.5] {
+            let s = h.started_at(start);
+            assert_eq!(s.t[0], 0.0, "start {start}: its clock starts at 0");
+            assert!(
+                s.t.windows(2).all(|w| w[0] < w[1]),
+                "start {start}: {:?}",
+                s.t
+            );
+            for k in 0..=40 {
+                let t = k as f64 * 0.1;
+                let (a, b) = (s.at(t), h.at(start + t));
+                assert!(
+                    (a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12,
+                    "start {start}, t {t}: {a:?} against {b:?}"
+                );
+            }
+        }
+        // Before its first row a hydrograph is zero; started there, it keeps its rows.
+        assert_eq!(h.started_at(0.0), h);
+    }
+
     use super::*;
 
     fn inlet() -> Inflow {

@@ -32,6 +32,7 @@ pub(super) fn html(
 ) -> String {
     let mut h = head(summary);
     answers(&mut h, summary);
+    hand_over(&mut h, summary);
     inputs(&mut h, summary, resolved);
     let _ = writeln!(
         h,
@@ -188,6 +189,44 @@ fn answers(h: &mut String, s: &Summary) {
     }
     guards_answer(h, s);
     let _ = writeln!(h, "</ul></div>");
+}
+
+/// Where each model of a hand-over was used, and how its clocks meet; nothing for a run of
+/// one model.
+fn hand_over(h: &mut String, s: &Summary) {
+    let Some(o) = &s.derived.hand_over else {
+        return;
+    };
+    let fed = s
+        .derived
+        .inflow
+        .as_ref()
+        .and_then(|f| f.hydrograph.as_ref())
+        .map_or(String::new(), |g| {
+            format!(
+                " The hydrograph fed: peak depth {} m, peak speed {} m/s, {} m³ per m of width, of which a share {} came while the depth was under half a particle row and entered as no row.",
+                num(g.peak_depth_m),
+                num(g.peak_speed_m_s),
+                num(g.volume_m3_per_m),
+                num(g.unfed_fraction)
+            )
+        });
+    let _ = writeln!(
+        h,
+        "<h3>Two models, each where it is used</h3>\n<table><tr><th>part</th><th>model</th><th>chainage (m)</th><th>what it gives</th></tr>\n<tr><td>approach</td><td>depth-averaged SPH along the bed (Savage–Hutter), without the structures</td><td>{} to {}</td><td>the hydrograph at the hand-over, s = {} m; the runout with nothing in the flow's way, s = {} m; its own report in <code>{}/report.html</code> (it ended {}: {})</td></tr>\n<tr><td>structure</td><td>the vertical slice</td><td>{} to {}</td><td>everything else on this page</td></tr></table>\n<p>The slice's clock starts at t = {} s of the approach's, the last output time before the flow reached the hand-over (it arrived at t = {} s): add {} s to a time on this page to read it on the approach's clock.{fed}</p>",
+        num(o.approach_m[0]),
+        num(o.approach_m[1]),
+        num(o.station_s_m),
+        num(o.approach_runout_s_m),
+        esc(&o.approach_dir),
+        esc(&o.approach_status),
+        esc(&o.approach_stop_reason),
+        num(o.slice_m[0]),
+        num(o.slice_m[1]),
+        num(o.slice_start_s),
+        num(o.arrival_s),
+        num(o.slice_start_s)
+    );
 }
 
 /// A structure's answer: design pressure and force, robust and instant peaks, run-up and

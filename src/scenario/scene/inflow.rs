@@ -119,9 +119,19 @@ pub(super) fn read_hydrograph(
     let Some(path) = &f.hydrograph else {
         return Ok(None);
     };
-    HydrographReader::read(path, f.station.as_deref())
-        .map(Some)
-        .map_err(|e| src.invalid(format!("inflow.hydrograph: {e}")))
+    let read = HydrographReader::read(path, f.station.as_deref())
+        .map_err(|e| src.invalid(format!("inflow.hydrograph: {e}")))?;
+    let Some(start) = f.hydrograph_start else {
+        return Ok(Some(read));
+    };
+    let last = read.t[read.t.len() - 1];
+    if start >= last {
+        return Err(src.invalid(format!(
+            "inflow.hydrograph_start = {start} s is at or after the last row of {} (t = {last} s): nothing would enter",
+            path.display()
+        )));
+    }
+    Ok(Some(read.started_at(start)))
 }
 
 impl Site<'_> {

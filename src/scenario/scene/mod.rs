@@ -23,6 +23,7 @@ use walls::Footprint;
 
 mod admissible;
 mod depth_averaged;
+mod hand_over;
 mod inflow;
 mod particles;
 mod probes;
@@ -32,6 +33,9 @@ mod terrain;
 mod walls;
 
 pub use depth_averaged::{CURVATURE_LENGTHS, DepthAveragedDerived, DepthAveragedScene};
+pub use hand_over::{
+    APPROACH_DIR, HandOverDerived, approach_scenario, hand_over_s, slice_scenario,
+};
 pub use inflow::InflowDerived;
 pub use size::{BYTES_PER_PARTICLE, MAX_PROFILE_BINS};
 pub use terrain::{DemProfile, ReleaseDerived, TerrainCut};
@@ -78,6 +82,9 @@ pub struct DerivedNumerics {
     /// rounded to whole rows, an inlet speed near the sound speed.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
+    /// The hand-over from the depth-averaged approach, when the slice was fed by one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hand_over: Option<HandOverDerived>,
 }
 
 /// A scene ready to run.
@@ -189,6 +196,7 @@ impl Scene {
             inflow,
             terrain_cut: terrain.cut,
             warnings,
+            hand_over: None,
         };
         let inputs = super::inputs::hashed(&scenario, source)?;
         Ok(Self {

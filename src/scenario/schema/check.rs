@@ -9,6 +9,10 @@ use super::{
 use crate::math::Real;
 use crate::terrain::walls::BedFriction;
 
+/// The name of the station a hand-over places at the kept start, where it records the
+/// approach's hydrograph.
+pub const HAND_OVER_STATION: &str = "hand-over";
+
 impl Scenario {
     /// Checks every value that the schema alone cannot; the message names the key.
     pub fn validate(&self) -> Result<(), String> {
@@ -17,7 +21,7 @@ impl Scenario {
         positive("material.density", self.material.density)?;
         match (&self.material.rheology, runs) {
             (Some(r), _) => r.validate()?,
-            (None, Runs::Slice) => {
+            (None, Runs::Slice | Runs::HandOver) => {
                 return Err("material.rheology: required by the slice model".into());
             }
             (None, Runs::DepthAveraged) => {}
@@ -39,6 +43,9 @@ impl Scenario {
         }
         if runs == Runs::DepthAveraged {
             self.check_depth_averaged()?;
+        }
+        if runs == Runs::HandOver {
+            self.check_hand_over()?;
         }
         if self.releases.is_empty() && self.inflow.is_none() {
             return Err("expected at least one [[release]] block or an [inflow]".into());
@@ -137,6 +144,68 @@ impl Scenario {
         if self.measure.rest_speed.is_some() {
             return Err(format!(
                 "measure.rest_speed: {model} has no dead zones to measure; end a run at rest with end.rest_speed"
+            ));
+        }
+        Ok(())
+    }
+
+    /// A hand-over needs what both of its models need, and makes the slice's inlet itself.
+    fn check_hand_over(&self) -> Result<(), String> {
+        let model = "a hand-over (model = \"hand_over\")";
+        if self.structures.is_empty() {
+            return Err(format!(
+                "structure: {model} hands the approach over to the slice at a structure; give a [[structure]], or run the depth-averaged model alone (model = \"depth_averaged\")"
+            ));
+        }
+        if self.terrain.keep.is_none() {
+            return Err(format!(
+                "terrain.keep: {model} runs the slice on the kept part and the depth-averaged model upstream of it; give terrain.keep = [s_from, s_to]"
+            ));
+        }
+        if self.bed.friction == BedFriction::NoSlip {
+            return Err(format!(
+                "bed.friction: kind = \"no_slip\" has no form in the depth-averaged approach of {model}; give `none`, `coulomb` or `voellmy`"
+            ));
+        }
+        for (key, given, why) in [
+            (
+                "inflow",
+                self.inflow.is_some(),
+                "the hand-over makes the slice's inlet from the approach's hydrograph",
+            ),
+            (
+                "periodic",
+                self.periodic.is_some(),
+                "it runs on the profile as given",
+            ),
+            (
+                "channel",
+                self.channel.is_some(),
+                "the approach runs per metre of width",
+            ),
+            (
+                "end.steady_window",
+                self.end.steady_window.is_some(),
+                "the slice is fed by a hydrograph that changes over time; end it at rest or at end.time",
+            ),
+        ] {
+            if given {
+                return Err(format!("{key}: not available in {model}: {why}"));
+            }
+        }
+        if self.releases.is_empty() {
+            return Err(format!(
+                "release: {model} starts the approach from release blocks; give a [[release]]"
+            ));
+        }
+        if let Some(k) = self
+            .stations
+            .iter()
+            .position(|st| st.name.as_deref() == Some(HAND_OVER_STATION))
+        {
+            return Err(format!(
+                "station[{}].name = \"{HAND_OVER_STATION}\": the name of the station the hand-over places at the kept start; give it another name",
+                k + 1
             ));
         }
         Ok(())
@@ -259,6 +328,18 @@ fn check_inflow(f: &InflowConfig) -> Result<(), String> {
         }
     } else if f.station.is_some() {
         return Err("inflow.station picks a station of a `hydrograph` file; there is none".into());
+    } else if f.hydrograph_start.is_some() {
+        return Err(
+            "inflow.hydrograph_start is a time of a `hydrograph` file's clock; there is none"
+                .into(),
+        );
+    }
+    if let Some(t) = f.hydrograph_start
+        && !(t.is_finite() && t >= 0.0)
+    {
+        return Err(format!(
+            "inflow.hydrograph_start must be a time ≥ 0 s, got {t}"
+        ));
     }
     match (f.mass_rate, f.total_mass_rate, f.width) {
         _ if f.hydrograph.is_some() => {}

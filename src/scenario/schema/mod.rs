@@ -14,6 +14,7 @@ use crate::terrain::walls::BedFriction;
 mod check;
 mod model;
 
+pub use check::HAND_OVER_STATION;
 pub use model::{DepthAveragedConfig, Model, Runs};
 
 /// A whole scenario.
@@ -23,8 +24,8 @@ pub struct Scenario {
     /// Free text naming the scene. Default: empty.
     #[serde(default)]
     pub title: String,
-    /// The model that runs the scene: `"slice"`, `"depth_averaged"` or `"auto"` (the one the
-    /// scenario configures; see [`Model::Auto`]). Default `"auto"`.
+    /// The model that runs the scene: `"slice"`, `"depth_averaged"`, `"hand_over"` or
+    /// `"auto"` (the one the scenario configures; see [`Model::Auto`]). Default `"auto"`.
     #[serde(default)]
     pub model: Model,
     /// The terrain profile and its end walls.
@@ -226,6 +227,12 @@ pub struct InflowConfig {
     /// Default: none (the file has no such column).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub station: Option<String>,
+    /// The time of the hydrograph's clock at which the run starts (s): the run's t = 0 is
+    /// this time of the hydrograph, whose rows before it are not fed. A hand-over sets it to
+    /// just before the flow arrives at the kept start, so that the slice does not step an
+    /// empty domain while the approach travels. Default: 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hydrograph_start: Option<Real>,
     /// Chainage of the inlet's upstream edge (m). Default: one particle spacing below the
     /// first profile vertex.
     #[serde(default, skip_serializing_if = "Option::is_none")]

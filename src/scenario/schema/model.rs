@@ -12,15 +12,23 @@ use crate::math::Real;
 pub enum Model {
     /// The model the scenario configures: the slice when it has `[numerics]` and no
     /// `[depth_averaged]`, the depth-averaged model when it has `[depth_averaged]` and no
-    /// `[numerics]`; with both, the slice for a scene with a structure (what a structure sees
-    /// needs it) and the depth-averaged model for one without (the cheaper model answers
-    /// runout). Default.
+    /// `[numerics]`. With both: the depth-averaged model for a scene without a structure (the
+    /// cheaper model answers runout); the hand-over for a scene with a structure and
+    /// `terrain.keep` and no `[inflow]` (the approach depth-averaged, the kept part in the
+    /// slice); the slice for any other scene with a structure (what a structure sees needs
+    /// it). Default.
     #[default]
     Auto,
     /// The vertical slice (the SPH solver of the founding paper, `[numerics]`).
     Slice,
     /// The depth-averaged SPH model along the bed (`[depth_averaged]`).
     DepthAveraged,
+    /// Both, each where it is used: the depth-averaged model over the whole path records the
+    /// hydrograph at `terrain.keep`'s start, which feeds the slice of the kept part from when
+    /// the flow arrives there. Needs `[numerics]`, `[depth_averaged]`, a structure and
+    /// `terrain.keep`, every release upstream of the kept part, and no `[inflow]` (the
+    /// hand-over makes it).
+    HandOver,
 }
 
 /// The model that runs, once `auto` is decided.
@@ -30,6 +38,8 @@ pub enum Runs {
     Slice,
     /// The depth-averaged model.
     DepthAveraged,
+    /// The depth-averaged approach handed over to the slice at the kept start.
+    HandOver,
 }
 
 impl Runs {
@@ -38,6 +48,7 @@ impl Runs {
         match self {
             Self::Slice => "slice",
             Self::DepthAveraged => "depth_averaged",
+            Self::HandOver => "hand_over",
         }
     }
 }
@@ -184,10 +195,18 @@ impl Scenario {
                 "model = \"depth_averaged\" needs a [depth_averaged] table (depth_averaged.dx)"
                     .into(),
             ),
+            Model::HandOver if slice && averaged => Ok(Runs::HandOver),
+            Model::HandOver => Err(
+                "model = \"hand_over\" needs a [numerics] table (the slice at the structure) and a [depth_averaged] table (the approach)"
+                    .into(),
+            ),
             Model::Auto => match (slice, averaged) {
                 (true, false) => Ok(Runs::Slice),
                 (false, true) => Ok(Runs::DepthAveraged),
                 (true, true) if self.structures.is_empty() => Ok(Runs::DepthAveraged),
+                (true, true) if self.terrain.keep.is_some() && self.inflow.is_none() => {
+                    Ok(Runs::HandOver)
+                }
                 (true, true) => Ok(Runs::Slice),
                 (false, false) => Err(
                     "expected a [numerics] table (the vertical slice) or a [depth_averaged] table (the depth-averaged model)"
@@ -198,7 +217,8 @@ impl Scenario {
     }
 
     /// The particle spacing of the model that runs (m): `numerics.dx` or
-    /// `depth_averaged.dx`; NaN when neither is given (refused by validation).
+    /// `depth_averaged.dx` (the slice's for a hand-over); NaN when neither is given (refused
+    /// by validation).
     pub fn spacing(&self) -> Real {
         match (self.runs(), &self.numerics, &self.depth_averaged) {
             (Ok(Runs::DepthAveraged), _, Some(d)) => d.dx,
