@@ -5,7 +5,10 @@
 
 use talus::depth_averaged::{BasalFriction, DepthAveraged, Params};
 use talus::math::Real;
-use talus::validate::depth_averaged::{dam_break, incline, parabolic_cap, run_to, voellmy_layer};
+use talus::validate::depth_averaged::{
+    dam_break, incline, parabolic_cap, pouliquen_layer, pouliquen_steady_speed, run_to,
+    voellmy_layer,
+};
 
 const G: Real = 9.81;
 
@@ -42,6 +45,31 @@ fn a_voellmy_layer_on_a_uniform_slope_follows_its_closed_form() {
             (u - expected).abs() <= 0.01 * expected,
             "t = {t}: {u} vs {expected}"
         );
+    }
+}
+
+#[test]
+fn a_pouliquen_layer_flows_to_its_steady_speed_and_one_below_h_stop_stays() {
+    // 1 m deep on 25°: h_stop = 0.222 m, the steady flow Fr = β h/h_stop. The band is the
+    // Voellmy layer's, 1 %: the same first-order step error in Δt at this spacing.
+    let steady = pouliquen_steady_speed(1.0, (25.0 as Real).to_radians());
+    for (t, u, expected) in pouliquen_layer(1.0, 0.5, &[2.0, 5.0, 25.0]) {
+        eprintln!("t = {t} s: u = {u} m/s, the layer's ODE {expected} m/s, steady {steady} m/s");
+        assert!(
+            (u - expected).abs() <= 0.01 * expected,
+            "t = {t}: {u} vs {expected}"
+        );
+    }
+    // By 25 s the ODE has relaxed onto the steady uniform flow (its rate near it is
+    // g cos θ ∂μ/∂Fr / √(g h cos θ) ≈ 0.28 /s, e^(−7) ≈ 10⁻³ left).
+    let (_, _, at_25) = pouliquen_layer(1.0, 0.5, &[25.0])[0];
+    assert!(
+        (at_25 - steady).abs() <= 0.002 * steady,
+        "{at_25} vs {steady}"
+    );
+    // 0.1 m deep, under h_stop: μ(h, β) = 0.516 > tan 25° = 0.466, so it never starts.
+    for (t, u, _) in pouliquen_layer(0.1, 0.05, &[1.0, 3.0]) {
+        assert_eq!(u, 0.0, "t = {t}: a layer under h_stop moves at {u} m/s");
     }
 }
 
@@ -160,5 +188,48 @@ fn the_depth_averaged_dam_break_is_the_same_at_every_scale() {
                 "λ = {lambda}, particle {k}"
             );
         }
+    }
+}
+
+#[test]
+fn the_pouliquen_law_is_the_depth_averaged_models_and_named_elsewhere() {
+    use talus::scenario::Scenario;
+    let law = "friction = { kind = \"pouliquen\", delta1 = 21.0, delta2 = 33.0, beta = 0.136, length = 0.001 }";
+    let scene = |table: &str, friction: &str| {
+        format!(
+            "[terrain]\npoints = [[0.0, 1.0], [2.0, 0.0]]\n[material]\ndensity = 1500.0\nrheology = {{ kind = \"mu_i\" }}\n[bed]\n{friction}\n{table}\n[[release]]\ns_start = 0.1\ns_end = 0.5\nthickness = 0.03\n[end]\ntime = 1.0\n"
+        )
+    };
+    let path = std::path::Path::new("pouliquen.toml");
+    assert!(Scenario::parse(&scene("[depth_averaged]\ndx = 0.01", law), path).is_ok());
+    for (text, says) in [
+        (
+            scene("[numerics]\ndx = 0.005\nsound_speed = 20.0", law),
+            "the depth-averaged model's basal law",
+        ),
+        (
+            scene(
+                "[depth_averaged]\ndx = 0.01",
+                &law.replace("delta2 = 33.0", "delta2 = 20.0"),
+            ),
+            "0 ≤ delta1 < delta2 < 90",
+        ),
+        (
+            scene(
+                "[depth_averaged]\ndx = 0.01",
+                &law.replace(", length = 0.001", ""),
+            ),
+            "needs `delta1` and `delta2`",
+        ),
+        (
+            scene(
+                "[depth_averaged]\ndx = 0.01",
+                "friction = { kind = \"coulomb\", angle = 20.0, beta = 0.1 }",
+            ),
+            "takes no `delta1`",
+        ),
+    ] {
+        let e = Scenario::parse(&text, path).unwrap_err().to_string();
+        assert!(e.contains(says), "expected {says:?} in: {e}");
     }
 }

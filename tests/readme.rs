@@ -110,6 +110,10 @@ fn every_key() -> Vec<String> {
             "hydrograph = \"hydrographs.csv\"\nstation = \"up\"\nhydrograph_start = 0.5",
         ),
         include_str!("scenes/periodic_strip.toml").to_string(),
+        include_str!("scenes/every_output_depth_averaged.toml").replace(
+            "friction = { kind = \"coulomb\", angle = 10.0 }",
+            "friction = { kind = \"pouliquen\", delta1 = 21.0, delta2 = 33.0, beta = 0.136, length = 0.001 }",
+        ),
     ]
 }
 

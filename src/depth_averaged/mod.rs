@@ -4,7 +4,8 @@
 //! Particles move along the bed's arc length ξ (the profile's polyline, Eq. 24, read by
 //! [`bed::Bed`]), each carrying a mass per metre of width; the depth is the kernel sum of
 //! their volumes, and the momentum balance is Savage & Hutter's on a curved bed with the
-//! basal friction of [`friction::BasalFriction`] (Coulomb or Voellmy). The equations and the
+//! basal friction of [`friction::BasalFriction`] (Coulomb, Voellmy or Pouliquen's
+//! granular law). The equations and the
 //! step are in [`solver`]; docs/model.md maps them to the code and docs/validation.md gives
 //! the closed forms it is checked against.
 

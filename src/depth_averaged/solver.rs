@@ -349,7 +349,6 @@ impl DepthAveraged {
             }
         }
         // The explicit part, then the basal shear implicitly (module docs).
-        let dry = self.friction.dry_coefficient();
         let turbulent = self.friction.turbulent_coefficient(g);
         let mut lift_off = 0;
         let mut by_index = vec![0.0; n];
@@ -371,8 +370,17 @@ impl DepthAveraged {
                 normal = 0.0;
                 lift_off += 1;
             }
-            let stop = dt * dry * normal;
-            u = u.signum() * (u.abs() - stop).max(0.0);
+            let g_n = g * theta.cos();
+            let slowed = |mu: Real| u.signum() * (u.abs() - dt * mu * normal).max(0.0);
+            let mut next = slowed(self.friction.dry_coefficient(h, u, g_n));
+            if self.friction.depends_on_speed() {
+                // Backward Euler in the speed: μ read at the speed it leaves. The iteration
+                // contracts by Δt g cos θ ∂μ/∂u, a few hundredths at the Courant step.
+                for _ in 0..4 {
+                    next = slowed(self.friction.dry_coefficient(h, next, g_n));
+                }
+            }
+            u = next;
             self.column.u[i] = u;
             self.column.xi[i] += dt * u;
         }

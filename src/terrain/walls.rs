@@ -42,6 +42,23 @@ pub enum BedFriction {
         /// Turbulent friction coefficient ξ (m/s²).
         xi: Real,
     },
+    /// Pouliquen & Forterre (2002)'s basal friction of a dense granular layer, for the
+    /// depth-averaged model: μ(h, Fr) = tan δ₁ + (tan δ₂ − tan δ₁)/(β h/(L Fr) + 1) for
+    /// Fr = |u|/√(g h cos θ) ≥ β, and μ(h, β) below (the h_stop law, without the start
+    /// hysteresis). Scenarios refuse it in the slice, which has no column depth to evaluate it
+    /// at the bed; a wall built with it directly acts as Coulomb with tan δ₁, the law's limit
+    /// for a deep flow.
+    Pouliquen {
+        /// Angle δ₁ below which no layer flows (degrees).
+        delta1: Real,
+        /// Angle δ₂ above which every layer accelerates (degrees).
+        delta2: Real,
+        /// β of the flow rule u/√(g h) = β h/h_stop (dimensionless; 0.136 for glass beads).
+        beta: Real,
+        /// L, the length of the h_stop law h_stop = L (tan δ₂ − tan θ)/(tan θ − tan δ₁) (m;
+        /// a few grain diameters).
+        length: Real,
+    },
 }
 
 /// A friction table as written. Read through this rather than by serde's tag alone, which
@@ -54,12 +71,43 @@ struct FrictionTable {
     angle: Option<Real>,
     mu: Option<Real>,
     xi: Option<Real>,
+    delta1: Option<Real>,
+    delta2: Option<Real>,
+    beta: Option<Real>,
+    length: Option<Real>,
 }
 
 impl TryFrom<FrictionTable> for BedFriction {
     type Error = String;
 
     fn try_from(t: FrictionTable) -> Result<Self, String> {
+        let pouliquen = [t.delta1, t.delta2, t.beta, t.length];
+        if t.kind == "pouliquen" {
+            return match (pouliquen, t.angle, t.mu, t.xi) {
+                ([Some(delta1), Some(delta2), Some(beta), Some(length)], None, None, None) => {
+                    Ok(Self::Pouliquen {
+                        delta1,
+                        delta2,
+                        beta,
+                        length,
+                    })
+                }
+                ([_, _, _, _], None, None, None) => Err(
+                    "kind = \"pouliquen\" needs `delta1` and `delta2` (degrees), `beta` (dimensionless) and `length` (m)"
+                        .into(),
+                ),
+                _ => Err(
+                    "kind = \"pouliquen\" takes `delta1`, `delta2`, `beta` and `length`, not `angle`, `mu` or `xi`"
+                        .into(),
+                ),
+            };
+        }
+        if pouliquen.iter().any(Option::is_some) {
+            return Err(format!(
+                "kind = \"{}\" takes no `delta1`, `delta2`, `beta` or `length` (only \"pouliquen\" has them)",
+                t.kind
+            ));
+        }
         if t.kind == "voellmy" {
             return match (t.mu, t.xi, t.angle) {
                 (Some(mu), Some(xi), None) => Ok(Self::Voellmy { mu, xi }),
@@ -84,7 +132,7 @@ impl TryFrom<FrictionTable> for BedFriction {
             ("none", None) => Ok(Self::None),
             ("no_slip", None) => Ok(Self::NoSlip),
             (other, _) => Err(format!(
-                "unknown friction kind `{other}`, expected \"none\", \"coulomb\", \"voellmy\" or \"no_slip\""
+                "unknown friction kind `{other}`, expected \"none\", \"coulomb\", \"voellmy\", \"pouliquen\" or \"no_slip\""
             )),
         }
     }

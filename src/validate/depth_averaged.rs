@@ -198,6 +198,78 @@ pub fn voellmy_layer(dx: Real, times: &[Real]) -> Vec<(Real, Real, Real)> {
     out
 }
 
+/// Pouliquen & Forterre's law of the layers below (δ₁ = 21°, δ₂ = 33°, β = 0.136, L = 0.1 m).
+const POULIQUEN: BasalFriction = BasalFriction::Pouliquen {
+    delta1: 21.0,
+    delta2: 33.0,
+    beta: 0.136,
+    length: 0.1,
+};
+
+/// A layer `h` deep (m) and 200 m long on a 25° slope from rest, on Pouliquen & Forterre's
+/// law, at spacing `dx`: at each of `times` (s), the speed of the particle nearest the centre of
+/// mass and the reference, the ODE du/dt = g (sin θ − μ(h, u/√(g h cos θ)) cos θ) of a layer
+/// that keeps its depth, integrated by RK4 at 10⁻⁴ s. It tends to the steady uniform flow
+/// u = β (h/h_stop) √(g h cos θ) (h_stop = 0.222 m here) when h > h_stop; a layer thinner than
+/// h_stop does not start. The middle keeps its depth until the rarefactions from the ends
+/// (√(g h cos θ) ≈ 3 m/s at 1 m) reach it, after about 33 s.
+pub fn pouliquen_layer(h: Real, dx: Real, times: &[Real]) -> Vec<(Real, Real, Real)> {
+    let theta_deg: Real = 25.0;
+    let theta = theta_deg.to_radians();
+    let mut model = DepthAveraged::new(
+        incline(theta_deg, 1000.0),
+        POULIQUEN,
+        Params::default(),
+        (50.0, 250.0),
+        dx,
+        |_| h,
+    );
+    let g_n = G * theta.cos();
+    let accel = |u: Real| G * theta.sin() - POULIQUEN.dry_coefficient(h, u, g_n) * g_n;
+    let (mut t_ref, mut u_ref, step) = (0.0, 0.0, 1e-4);
+    let mut out = Vec::new();
+    for &t in times {
+        run_to(&mut model, t);
+        while t_ref < t - 0.5 * step {
+            let k1 = accel(u_ref);
+            let k2 = accel(u_ref + 0.5 * step * k1);
+            let k3 = accel(u_ref + 0.5 * step * k2);
+            let k4 = accel(u_ref + step * k3);
+            // The law stops a layer rather than pushing it uphill.
+            u_ref = (u_ref + step * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0).max(0.0);
+            t_ref += step;
+        }
+        let c = model.column();
+        let com: Real = c.xi.iter().zip(&c.m).map(|(x, m)| x * m).sum::<Real>() / model.mass();
+        let middle = (0..c.len())
+            .min_by(|&i, &j| (c.xi[i] - com).abs().total_cmp(&(c.xi[j] - com).abs()))
+            .unwrap_or(0);
+        out.push((t, c.u.get(middle).copied().unwrap_or(Real::NAN), u_ref));
+    }
+    out
+}
+
+/// The steady uniform speed of a layer `h` deep on a slope θ under [`POULIQUEN`]'s law (m/s):
+/// Fr = β h/h_stop(θ), h_stop = L (tan δ₂ − tan θ)/(tan θ − tan δ₁).
+pub fn pouliquen_steady_speed(h: Real, theta: Real) -> Real {
+    let BasalFriction::Pouliquen {
+        delta1,
+        delta2,
+        beta,
+        length,
+    } = POULIQUEN
+    else {
+        return Real::NAN;
+    };
+    let (t1, t2, t) = (
+        delta1.to_radians().tan(),
+        delta2.to_radians().tan(),
+        theta.tan(),
+    );
+    let h_stop = length * (t2 - t) / (t - t1);
+    beta * h / h_stop * (G * h * theta.cos()).sqrt()
+}
+
 impl Validator {
     /// The depth-averaged model's closed forms (module docs).
     pub(super) fn depth_averaged(&mut self) -> Result<(), ValidateError> {
@@ -254,6 +326,20 @@ impl Validator {
                 format!("speed of the layer's middle at t = {t} s, Δ = 0.5 m"),
                 format!(
                     "u∞ tanh(a t/u∞) = {expected:.3} m/s (μ = 0.2, ξ = 500 m/s², 30°, h = 1 m)"
+                ),
+                ((u - expected) / expected).abs(),
+                0.01,
+            );
+            c.result = format!("{u:.3} m/s");
+            c.difference = format!("{:+.2} %", 100.0 * (u - expected) / expected);
+            checks.push(c);
+        }
+        let steady = pouliquen_steady_speed(1.0, (25.0 as Real).to_radians());
+        for (t, u, expected) in pouliquen_layer(1.0, 0.5, &[2.0, 5.0, 25.0]) {
+            let mut c = check(
+                format!("speed of a Pouliquen layer's middle at t = {t} s, Δ = 0.5 m"),
+                format!(
+                    "the layer's ODE, {expected:.3} m/s (δ₁ = 21°, δ₂ = 33°, β = 0.136, L = 0.1 m, 25°, h = 1 m; steady {steady:.3} m/s)"
                 ),
                 ((u - expected) / expected).abs(),
                 0.01,

@@ -244,6 +244,17 @@ fn basal_friction(f: &BedFriction) -> Result<BasalFriction, String> {
         BedFriction::None => Ok(BasalFriction::None),
         BedFriction::Coulomb { angle } => Ok(BasalFriction::Coulomb { angle }),
         BedFriction::Voellmy { mu, xi } => Ok(BasalFriction::Voellmy { mu, xi }),
+        BedFriction::Pouliquen {
+            delta1,
+            delta2,
+            beta,
+            length,
+        } => Ok(BasalFriction::Pouliquen {
+            delta1,
+            delta2,
+            beta,
+            length,
+        }),
         BedFriction::NoSlip => {
             Err("bed.friction: kind = \"no_slip\" has no form in the depth-averaged model".into())
         }
@@ -260,5 +271,13 @@ fn describe(f: &BasalFriction) -> String {
         BasalFriction::Voellmy { mu, xi } => {
             format!("Voellmy, tau = {mu} sigma_n + rho g u^2 / {xi} m/s^2")
         }
+        BasalFriction::Pouliquen {
+            delta1,
+            delta2,
+            beta,
+            length,
+        } => format!(
+            "Pouliquen & Forterre, tau = mu(h, Fr) sigma_n with delta1 = {delta1} deg, delta2 = {delta2} deg, beta = {beta}, L = {length} m"
+        ),
     }
 }

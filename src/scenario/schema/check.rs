@@ -27,6 +27,13 @@ impl Scenario {
             (None, Runs::DepthAveraged) => {}
         }
         check_friction("bed.friction", &self.bed.friction)?;
+        if runs != Runs::DepthAveraged && matches!(self.bed.friction, BedFriction::Pouliquen { .. })
+        {
+            return Err(
+                "bed.friction: kind = \"pouliquen\" is the depth-averaged model's basal law (it needs the column's depth); in the slice give `coulomb` or `voellmy`, or the μ(I) rheology (material.rheology = { kind = \"mu_i\" })"
+                    .into(),
+            );
+        }
         if let Some(n) = &self.numerics {
             n.validate()?;
         }
@@ -446,6 +453,11 @@ fn check_structure(key: &str, s: &Structure) -> Result<(), String> {
     }
     if let Some(f) = &s.friction {
         check_friction(&format!("{key}.friction"), f)?;
+        if matches!(f, BedFriction::Pouliquen { .. }) {
+            return Err(format!(
+                "{key}.friction: kind = \"pouliquen\" is the depth-averaged model's basal law; a structure's face takes `none`, `coulomb`, `voellmy` or `no_slip`"
+            ));
+        }
     }
     if let Some(d) = s.probe_distance {
         positive(&format!("{key}.probe_distance"), d)?;
@@ -504,6 +516,21 @@ fn check_friction(key: &str, f: &BedFriction) -> Result<(), String> {
             return Err(format!("{key}.mu must be a number ≥ 0, got {mu}"));
         }
         positive(&format!("{key}.xi"), *xi)?;
+    }
+    if let BedFriction::Pouliquen {
+        delta1,
+        delta2,
+        beta,
+        length,
+    } = f
+    {
+        if !(*delta1 >= 0.0 && delta1 < delta2 && *delta2 < 90.0) {
+            return Err(format!(
+                "{key}: delta1 = {delta1}° and delta2 = {delta2}° must satisfy 0 ≤ delta1 < delta2 < 90"
+            ));
+        }
+        positive(&format!("{key}.beta"), *beta)?;
+        positive(&format!("{key}.length"), *length)?;
     }
     Ok(())
 }

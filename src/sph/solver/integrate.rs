@@ -86,6 +86,9 @@ impl Kick<'_> {
                         v = boundary::no_slip(v, r.wall_acc);
                     }
                 }
+                BedFriction::Pouliquen { delta1, .. } => {
+                    v = boundary::coulomb_friction(v, r.wall_acc, delta1.to_radians().tan(), dt)
+                }
                 BedFriction::Voellmy { mu, xi } => {
                     v = boundary::coulomb_friction(v, r.wall_acc, mu, dt);
                     if wall.distance < dx {
