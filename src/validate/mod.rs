@@ -6,7 +6,8 @@
 //! a steady stream turned by a tall wall against the momentum balance. The full set adds the
 //! Bagnold resolution series and the founding paper's flume: steady depth against slope (the
 //! paper's Fig. 3), the dead-zone length against the weir height (Fig. 5), and one table
-//! comparing the model options on the 1 cm weir (Figs. 6–7). The stress set (`--stress`) runs
+//! comparing the model options on the 1 cm weir (Figs. 6–7), and the hand-over from the
+//! depth-averaged approach against the whole slice on that flume. The stress set (`--stress`) runs
 //! scenes where SPH methods fail, each expected to hold or to stop with a named cause.
 //!
 //! ## Where things are
@@ -18,6 +19,7 @@
 //!   (the strip's scene in `strip.rs`);
 //! - `dam_break.rs`, `stream_on_wall.rs`: the fixed scenes under `scenes/`;
 //! - `depth_averaged.rs`: the depth-averaged model against its closed forms;
+//! - `hand_over.rs`: the hand-over against the whole slice (its scene under `scenes/`);
 //! - `flume/`: the founding paper's flume (its scene and model options in `flume/mod.rs`;
 //!   Fig. 3 in `slopes.rs`, Fig. 5 in `weirs.rs`, the options' table in `options.rs` with
 //!   Figs. 6–7 in `profile_pressure.rs`; window profiles in `layers.rs`).
@@ -36,6 +38,7 @@ mod bagnold;
 mod dam_break;
 pub mod depth_averaged;
 mod flume;
+mod hand_over;
 mod jobs;
 mod paper_film;
 mod report;
@@ -249,6 +252,7 @@ fn cases(set: &str) -> Vec<(&'static str, CaseFn)> {
             case("flume_slopes", Validator::flume_slopes),
             case("flume_weirs", Validator::flume_weirs),
             case("flume_options", Validator::flume_options),
+            case("hand_over", Validator::hand_over),
         ],
         _ => vec![
             case("bagnold", |v| v.bagnold(&[10])),
