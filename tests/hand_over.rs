@@ -279,3 +279,45 @@ fn a_hand_over_is_the_same_at_1_2_and_4_threads() {
     assert!(outputs[0].len() >= 7, "{:?}", outputs[0].len());
     assert!(outputs[1] == outputs[0] && outputs[2] == outputs[0]);
 }
+
+#[test]
+fn talus_run_writes_both_parts_with_their_reports_and_says_where_each_model_ran() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scene.toml");
+    std::fs::write(
+        &path,
+        flume("keep = [0.7, 2.7320508075688772]", (0.1, 0.4), 0.8),
+    )
+    .unwrap();
+    let out = dir.path().join("run");
+    let talus = |force: bool| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_talus"));
+        c.arg("run").arg(&path).arg("-o").arg(&out).arg("-q");
+        if force {
+            c.arg("--force");
+        }
+        c.output().unwrap()
+    };
+    let first = talus(false);
+    assert!(first.status.success(), "{first:?}");
+    for f in [
+        "report.html",
+        "approach/report.html",
+        "approach/hydrographs.csv",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let report = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(report.contains("Two models, each where it is used"));
+    assert!(report.contains("approach/report.html"));
+    // A second run into the folder is refused; with --force it runs again.
+    assert_eq!(talus(false).status.code(), Some(2));
+    assert!(talus(true).status.success());
+    // The report rebuilds from the files alone.
+    let rebuilt = std::process::Command::new(env!("CARGO_BIN_EXE_talus"))
+        .arg("report")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(rebuilt.status.success(), "{rebuilt:?}");
+}
