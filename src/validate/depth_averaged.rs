@@ -249,8 +249,8 @@ pub fn pouliquen_layer(h: Real, dx: Real, times: &[Real]) -> Vec<(Real, Real, Re
     out
 }
 
-/// The steady uniform speed of a layer `h` deep on a slope θ under [`POULIQUEN`]'s law (m/s):
-/// Fr = β h/h_stop(θ), h_stop = L (tan δ₂ − tan θ)/(tan θ − tan δ₁).
+/// The steady uniform speed of a layer `h` deep on a slope θ under the law of
+/// [`pouliquen_layer`] (m/s): Fr = β h/h_stop(θ), h_stop = L (tan δ₂ − tan θ)/(tan θ − tan δ₁).
 pub fn pouliquen_steady_speed(h: Real, theta: Real) -> Real {
     let BasalFriction::Pouliquen {
         delta1,
