@@ -350,6 +350,9 @@ impl DepthAveraged {
         }
         // The explicit part, then the basal shear implicitly (module docs).
         let turbulent = self.friction.turbulent_coefficient(g);
+        // A law that depends on neither depth nor speed is read once a step.
+        let constant = (!self.friction.depends_on_speed())
+            .then(|| self.friction.dry_coefficient(0.0, 0.0, 0.0));
         let mut lift_off = 0;
         let mut by_index = vec![0.0; n];
         for (k, a) in accel.into_iter().enumerate() {
@@ -372,8 +375,9 @@ impl DepthAveraged {
             }
             let g_n = g * theta.cos();
             let slowed = |mu: Real| u.signum() * (u.abs() - dt * mu * normal).max(0.0);
-            let mut next = slowed(self.friction.dry_coefficient(h, u, g_n));
-            if self.friction.depends_on_speed() {
+            let mut next =
+                slowed(constant.unwrap_or_else(|| self.friction.dry_coefficient(h, u, g_n)));
+            if constant.is_none() {
                 // Backward Euler in the speed: μ read at the speed it leaves. The iteration
                 // contracts by Δt g cos θ ∂μ/∂u, a few hundredths at the Courant step.
                 for _ in 0..4 {
