@@ -147,7 +147,8 @@ fn dam_break_is_the_same_at_1_2_and_4_threads() {
 /// Every shipped scenario to its end at 1, 2 and 4 threads: an hour or more on two cores, so
 /// not in CI (which runs the three above). `cargo test --release --test scenarios --
 /// --ignored` runs it; docs/validation.md records the last run. `TALUS_SCENARIOS=lachamp`
-/// runs only the scenarios whose names contain `lachamp`, so a long run can be taken in parts.
+/// runs only the scenarios whose names contain `lachamp`, so a long run can be taken in parts;
+/// a whole scenario name runs that scenario alone.
 #[test]
 #[ignore]
 fn every_shipped_scenario_to_its_end_is_the_same_at_1_2_and_4_threads() {
@@ -163,7 +164,11 @@ fn every_shipped_scenario_to_its_end_is_the_same_at_1_2_and_4_threads() {
         })
         .collect();
     if let Ok(part) = std::env::var("TALUS_SCENARIOS") {
-        names.retain(|n| n.contains(&part));
+        if names.contains(&part) {
+            names.retain(|n| *n == part);
+        } else {
+            names.retain(|n| n.contains(&part));
+        }
         assert!(
             !names.is_empty(),
             "TALUS_SCENARIOS={part}: no scenario's name contains it"
