@@ -84,7 +84,7 @@ points = [[0.0, {z}], [2.0, 0.0]]
 upstream_wall = 0.1
 [material]
 density = 1500.0
-rheology = {{ kind = "mohr_coulomb" }}
+rheology = {{ kind = "mohr_coulomb", caps = "lachamp2002_table1" }}
 [numerics]
 dx = {dx}
 sound_speed = 20.0

@@ -29,12 +29,16 @@ fn bounded_talus(args: &[&str], dir: &Path) -> (Option<i32>, String) {
 }
 
 /// The minimal scene at Δx = 1 cm: a 40 × 5 particle release, an inlet, a structure, a
-/// station.
+/// station; Table 1's caps, whose fixed ζ⁰_max in Pa·s is what makes a tiny density give an
+/// absurd viscous step (the scene's caps scale with ρ, and ν = ζ/ρ does not depend on it).
 fn minimal() -> String {
     include_str!("scenes/minimal.toml")
         .replace("DX", "0.01")
         .replace("DENSITY", "1500.0")
-        .replace("RHEOLOGY", r#"{ kind = "mohr_coulomb" }"#)
+        .replace(
+            "RHEOLOGY",
+            r#"{ kind = "mohr_coulomb", caps = "lachamp2002_table1" }"#,
+        )
 }
 
 const INLET: &str = "[inflow]\nmass_rate = 7.0\nthickness = 0.04\n";

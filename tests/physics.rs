@@ -283,7 +283,7 @@ fn block_on_slope(angle_deg: f64) -> String {
 points = [[0.0, {drop}], [{length}, 0.0]]
 [material]
 density = 1500.0
-rheology = {{ kind = "mohr_coulomb", friction_angle = 27.0 }}
+rheology = {{ kind = "mohr_coulomb", friction_angle = 27.0, caps = "lachamp2002_table1" }}
 [bed]
 friction = {{ kind = "coulomb", angle = 27.0 }}
 [numerics]
@@ -318,7 +318,10 @@ fn granular_block_on_40_degrees_moves_as_a_block_held_back_by_tan_27_degrees() {
     // g (sin θ − cos θ tan 27°) = 2.48 m/s² and travels 1.24 m in 1 s (measured 1.26 m). The
     // 10 % allows for the start, where the lattice settles and the travel lags by 6 % at
     // 0.25 s. A bed 20 % less rough moves it 1.51 m (+22 %), a frictionless one 2.5 × as
-    // far; a rougher bed changes little, the block then shearing at φ just above it.
+    // far; a rougher bed changes little, the block then shearing at φ just above it. Table
+    // 1's caps: with the scene's (`caps = "scene"`: v_c = V/10 = 0.69 m/s, ζ⁰_max = 397 Pa·s)
+    // the block travels 1.09 m (−12 %), 1.18 m with v_c = 0.2 m/s given: the accelerating
+    // block held at the dead-zone cap loses more than Coulomb's friction.
     let mut scene = common::scene(&block_on_slope(40.0));
     let start = centre_of_mass(&scene.solver);
     advance(&mut scene.solver, 1.0, 0.1, &mut Vec::new());
@@ -568,7 +571,7 @@ fn capped_viscosity_film_flows_as_the_newtonian_film_at_the_step_cap() {
         title: "the paper's model as a film at the step cap",
         slope_deg: 20.0,
         rho,
-        rheology: r#"{ kind = "mohr_coulomb" }"#,
+        rheology: r#"{ kind = "mohr_coulomb", caps = "lachamp2002_table1" }"#,
         dx,
         h,
         time: 0.06,

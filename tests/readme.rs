@@ -89,7 +89,7 @@ fn every_key() -> Vec<String> {
     vec![
         full.to_string(),
         full.replace(
-            "rheology = { kind = \"mohr_coulomb\" }",
+            "rheology = { kind = \"mohr_coulomb\", caps = \"lachamp2002_table1\" }",
             "rheology = { kind = \"newtonian\" }",
         )
         .replace(
@@ -98,11 +98,11 @@ fn every_key() -> Vec<String> {
         )
         .replace("mass_rate = 7.0", "total_mass_rate = 0.35\nwidth = 0.05"),
         full.replace(
-            "rheology = { kind = \"mohr_coulomb\" }",
+            "rheology = { kind = \"mohr_coulomb\", caps = \"lachamp2002_table1\" }",
             "rheology = { kind = \"mu_i\" }\n[channel]\nwidth = 0.05\nwall_friction_angle = 20.0",
         ),
         full.replace(
-            "rheology = { kind = \"mohr_coulomb\" }",
+            "rheology = { kind = \"mohr_coulomb\", caps = \"lachamp2002_table1\" }",
             "rheology = { kind = \"herschel_bulkley\", yield_stress = 100.0, consistency = 10.0 }",
         ),
         full.replace(
@@ -148,7 +148,7 @@ fn scenario_reference_gives_every_constant_default() {
     // Numbered by position in the file, not a constant of the schema.
     let numbered = ["structure.name", "station.name"];
     let rheologies = [
-        r#"{ kind = "mohr_coulomb" }"#,
+        r#"{ kind = "mohr_coulomb", caps = "lachamp2002_table1" }"#,
         r#"{ kind = "mu_i" }"#,
         r#"{ kind = "herschel_bulkley", yield_stress = 50.0, consistency = 1.0 }"#,
         r#"{ kind = "newtonian" }"#,

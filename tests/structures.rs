@@ -305,7 +305,7 @@ fn a_station_on_a_slope_weighs_the_block_under_it_layer_by_layer() {
 points = [[0.0, 1.0], [1.0, {z1}]]
 [material]
 density = 1500.0
-rheology = {{ kind = "mohr_coulomb", friction_angle = 27.0 }}
+rheology = {{ kind = "mohr_coulomb", friction_angle = 27.0, caps = "lachamp2002_table1" }}
 [numerics]
 dx = 0.005
 sound_speed = 20.0

@@ -316,7 +316,7 @@ path = "{d}/avaAlr_path_aimec.csv"
 spacing = 2.5
 [material]
 density = 200.0
-rheology = {{ kind = "mohr_coulomb" }}
+rheology = {{ kind = "mohr_coulomb", caps = "lachamp2002_table1" }}
 [numerics]
 dx = 0.5
 sound_speed = 400.0

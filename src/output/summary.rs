@@ -637,6 +637,15 @@ pub(crate) mod tests {
                     approach_stop_reason: "at rest".into(),
                     approach_runout_s_m: 1.9,
                 }),
+                flow_scale: Some(crate::scenario::scene::FlowScaleDerived {
+                    depth_m: 0.04,
+                    depth_from: "release[1] thickness".into(),
+                    drop_m: 0.5,
+                    speed_m_s: 3.13,
+                    critical_speed_m_s: Some(0.313),
+                    zeta_max_rest_pa_s: Some(225.6),
+                    zeta_max_flow_pa_s: Some(0.752),
+                }),
             },
             run: RunInfo {
                 wall_time_s: 61.5,

@@ -301,7 +301,7 @@ mod tests {
 
     /// A scene with every required key, but for `[end]` when `end` is false.
     fn scene(end: bool) -> String {
-        let text = "[terrain]\npoints = [[0.0, 0.5], [1.0, 0.0]]\n[material]\ndensity = 1500.0\nrheology = { kind = \"mohr_coulomb\" }\n[numerics]\ndx = 0.01\nsound_speed = 20.0\n[[release]]\ns_start = 0.1\ns_end = 0.3\nthickness = 0.04\n";
+        let text = "[terrain]\npoints = [[0.0, 0.5], [1.0, 0.0]]\n[material]\ndensity = 1500.0\nrheology = { kind = \"mohr_coulomb\", caps = \"lachamp2002_table1\" }\n[numerics]\ndx = 0.01\nsound_speed = 20.0\n[[release]]\ns_start = 0.1\ns_end = 0.3\nthickness = 0.04\n";
         if end {
             format!("{text}[end]\ntime = 0.5\n")
         } else {

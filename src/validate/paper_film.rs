@@ -116,7 +116,9 @@ impl<'a> Film<'a> {
             title: &format!("The paper's model on 20 degrees, {label}, h/{n}"),
             slope_deg: self.theta_deg,
             rho: self.rho,
-            rheology: &format!(r#"{{ kind = "mohr_coulomb"{extra} }}"#),
+            rheology: &format!(
+                r#"{{ kind = "mohr_coulomb", caps = "lachamp2002_table1"{extra} }}"#
+            ),
             dx,
             h: self.h,
             time,

@@ -3,7 +3,8 @@
 //! [`Scene::build`] runs the steps in that order, each in a file of its own: `terrain` (the
 //! profile, the release polygons' chainages, the part kept), `walls` (structures and end
 //! walls), `particles` (the release blocks), `inflow` (the inlet), `probes` (each structure's
-//! probe) and `solver` (the domain and the solver with its settings).
+//! probe), `scale` (the flow's depth and speed, which the rheology's caps may come from) and
+//! `solver` (the domain and the solver with its settings).
 
 use std::path::{Path, PathBuf};
 
@@ -27,6 +28,7 @@ mod hand_over;
 mod inflow;
 mod particles;
 mod probes;
+mod scale;
 mod size;
 mod solver;
 mod terrain;
@@ -37,6 +39,7 @@ pub use hand_over::{
     APPROACH_DIR, HandOverDerived, approach_scenario, hand_over_s, slice_scenario,
 };
 pub use inflow::InflowDerived;
+pub use scale::FlowScaleDerived;
 pub use size::{BYTES_PER_PARTICLE, MAX_PROFILE_BINS};
 pub use terrain::{DemProfile, ReleaseDerived, TerrainCut};
 pub use walls::{DOWNSTREAM_END_WALL, UPSTREAM_END_WALL};
@@ -85,6 +88,10 @@ pub struct DerivedNumerics {
     /// The hand-over from the depth-averaged approach, when the slice was fed by one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hand_over: Option<HandOverDerived>,
+    /// The flow's depth and speed scales, and the rheology's caps derived from them
+    /// (Mohr–Coulomb's `caps = "scene"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow_scale: Option<FlowScaleDerived>,
 }
 
 /// A scene ready to run.
@@ -122,7 +129,7 @@ impl Scene {
             .slice_numerics()
             .map_err(|m| src.invalid(m))?
             .clone();
-        let rheology = scenario
+        let mut rheology = scenario
             .slice_rheology()
             .map_err(|m| src.invalid(m))?
             .clone();
@@ -164,6 +171,20 @@ impl Scene {
         let probe_floor = probes::floor(site.range.0, inflow.as_ref(), support);
         probes::place(&mut scenario, probe_floor, src)?;
         let release_top = particles::release_top(&particles, inflow.as_ref());
+        // The flow's scale, and the caps the rheology takes from it, filled into the
+        // scenario so that its resolved copy runs the same.
+        let flow_scale = scale::flow_scale(
+            &terrain.releases,
+            inflow.as_ref().map(InflowDerived::of).as_ref(),
+            release_top.1,
+            z_lo,
+            numerics.gravity,
+        )
+        .map(|f| {
+            let caps = rheology.fill_from_scale(&f.scale(rho0, numerics.gravity));
+            f.with_caps(caps)
+        });
+        scenario.material.rheology = Some(rheology.clone());
         // → solver.
         let domain = solver::domain(site.range, z_lo, z_hi, support, h);
         let wall_segments = walls.segments.len();
@@ -175,7 +196,8 @@ impl Scene {
             domain,
             particles,
             inflow,
-        );
+        )
+        .map_err(|m| src.invalid(m))?;
         let limits = solver.initial_limits();
         size::check_run_length(&scenario, &limits, src)?;
         warnings.extend(admissible::check_inlet_speed(
@@ -197,6 +219,7 @@ impl Scene {
             terrain_cut: terrain.cut,
             warnings,
             hand_over: None,
+            flow_scale,
         };
         let inputs = super::inputs::hashed(&scenario, source)?;
         Ok(Self {

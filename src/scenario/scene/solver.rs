@@ -34,7 +34,7 @@ pub(super) fn domain(
 /// The solver of `scenario` for `particles` in `walls` and `domain`, with the channel's side
 /// walls (whose friction angle defaults to the material's), the periodic strip `period`
 /// (x₀, L, z) with gravity tilted by its slope, and the inlet, whose derived numbers it
-/// returns.
+/// returns; the error says why the rheology cannot be built.
 pub(super) fn build(
     scenario: &mut Scenario,
     period: Option<(Real, Real, Real)>,
@@ -43,13 +43,13 @@ pub(super) fn build(
     domain: Domain,
     particles: Particles,
     inflow: Option<Inflow>,
-) -> (Solver, Option<InflowDerived>) {
+) -> Result<(Solver, Option<InflowDerived>), String> {
     let numerics_gravity = numerics.gravity;
     let mut solver = Solver::new(
         numerics,
         scenario.guards.clone(),
         scenario.material.density,
-        rheology.build(),
+        rheology.build(None)?,
         walls,
         domain,
         particles,
@@ -72,5 +72,5 @@ pub(super) fn build(
         solver.set_inflow(f);
         d
     });
-    (solver, inflow_derived)
+    Ok((solver, inflow_derived))
 }

@@ -12,7 +12,7 @@ mod mu_i;
 mod newtonian;
 
 pub use herschel_bulkley::HerschelBulkley;
-pub use mohr_coulomb::MohrCoulomb;
+pub use mohr_coulomb::{Caps, MohrCoulomb, MohrCoulombCaps, MohrCoulombLaw};
 pub use mu_i::MuI;
 pub use newtonian::Newtonian;
 
@@ -32,6 +32,21 @@ pub struct LocalState {
     pub speed: Real,
     /// Density ρ (kg/m³).
     pub density: Real,
+}
+
+/// The depth and speed of a scene's flow, from which a rheology whose caps are not given
+/// derives them (Mohr–Coulomb's `caps = "scene"`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlowScale {
+    /// Depth scale d (m): the thickest release block or the inlet's stream.
+    pub depth: Real,
+    /// Speed scale V (m/s): √(2 g Δz + u²), the frictionless speed after the scene's drop Δz
+    /// from the material's top to the profile's lowest point, u the inlet speed (0 without).
+    pub speed: Real,
+    /// Material density ρ (kg/m³).
+    pub density: Real,
+    /// Gravity g (m/s²).
+    pub gravity: Real,
 }
 
 /// An apparent-viscosity rheology.
@@ -65,21 +80,39 @@ pub enum RheologyConfig {
 }
 
 impl RheologyConfig {
-    /// The model as a trait object.
-    pub fn build(&self) -> Box<dyn Rheology> {
-        match self {
-            Self::MohrCoulomb(m) => Box::new(m.clone()),
+    /// The model as a trait object, its caps resolved with `scale` where they come from the
+    /// scene; the error names the key when they would but no scale is given.
+    pub fn build(&self, scale: Option<&FlowScale>) -> Result<Box<dyn Rheology>, String> {
+        Ok(match self {
+            Self::MohrCoulomb(m) => {
+                let caps = m.resolved_caps(scale).ok_or_else(|| {
+                    "material.rheology.caps = \"scene\" derives the caps from a scene's release or inflow; give critical_speed, zeta_max_rest and zeta_max_flow, or caps = \"lachamp2002_table1\"".to_string()
+                })?;
+                Box::new(MohrCoulombLaw::new(m, caps))
+            }
             Self::MuI(m) => Box::new(m.clone()),
             Self::HerschelBulkley(m) => Box::new(m.clone()),
             Self::Newtonian(n) => Box::new(n.clone()),
+        })
+    }
+
+    /// Fills in what the rheology derives from the scene's flow scale; Mohr–Coulomb's caps as
+    /// they run (given, from Table 1 or derived).
+    pub fn fill_from_scale(&mut self, scale: &FlowScale) -> Option<MohrCoulombCaps> {
+        match self {
+            Self::MohrCoulomb(m) => {
+                m.fill_caps(scale);
+                m.resolved_caps(Some(scale))
+            }
+            Self::MuI(_) | Self::HerschelBulkley(_) | Self::Newtonian(_) => None,
         }
     }
 
     /// The speed below which the model treats material as a dead zone (m/s), where it has one
-    /// (Mohr–Coulomb: v_c).
+    /// (Mohr–Coulomb: v_c, once resolved: given, from Table 1, or filled in from the scene).
     pub fn critical_speed(&self) -> Option<Real> {
         match self {
-            Self::MohrCoulomb(m) => Some(m.critical_speed),
+            Self::MohrCoulomb(m) => m.resolved_caps(None).map(|c| c.critical_speed),
             Self::MuI(_) | Self::HerschelBulkley(_) | Self::Newtonian(_) => None,
         }
     }
