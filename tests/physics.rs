@@ -321,7 +321,7 @@ fn granular_block_on_40_degrees_moves_as_a_block_held_back_by_tan_27_degrees() {
     // far; a rougher bed changes little, the block then shearing at φ just above it. Table
     // 1's caps: with the scene's (`caps = "scene"`: v_c = V/10 = 0.69 m/s, ζ⁰_max = 397 Pa·s)
     // the block travels 1.09 m (−12 %), 1.18 m with v_c = 0.2 m/s given: the accelerating
-    // block held at the dead-zone cap loses more than Coulomb's friction.
+    // block held at the dead-zone cap loses more than Coulomb's friction (why is not known).
     let mut scene = common::scene(&block_on_slope(40.0));
     let start = centre_of_mass(&scene.solver);
     advance(&mut scene.solver, 1.0, 0.1, &mut Vec::new());
