@@ -553,6 +553,18 @@ fn say_start(scenario: &Path, d: &DerivedNumerics, out_dir: &Path) {
         d.estimated_steps,
         d.estimated_steps as f64 * d.particles as f64
     );
+    if let Some(f) = &d.flow_scale
+        && let (Some(v_c), Some(zeta0), Some(zeta1)) = (
+            f.critical_speed_m_s,
+            f.zeta_max_rest_pa_s,
+            f.zeta_max_flow_pa_s,
+        )
+    {
+        eprintln!(
+            "  Mohr–Coulomb caps as run: v_c = {v_c:.4} m/s, ζ⁰_max = {zeta0:.4e} Pa·s, ζ¹_max = {zeta1:.4e} Pa·s; flow scale d = {:.4} m ({}), V = {:.4} m/s (drop {:.4} m)",
+            f.depth_m, f.depth_from, f.speed_m_s, f.drop_m
+        );
+    }
     for w in &d.warnings {
         eprintln!("  warning: {w}");
     }
