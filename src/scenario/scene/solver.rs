@@ -49,7 +49,7 @@ pub(super) fn build(
         numerics,
         scenario.guards.clone(),
         scenario.material.density,
-        rheology.build(None)?,
+        rheology.build()?,
         walls,
         domain,
         particles,

@@ -80,12 +80,13 @@ pub enum RheologyConfig {
 }
 
 impl RheologyConfig {
-    /// The model as a trait object, its caps resolved with `scale` where they come from the
-    /// scene; the error names the key when they would but no scale is given.
-    pub fn build(&self, scale: Option<&FlowScale>) -> Result<Box<dyn Rheology>, String> {
+    /// The model as a trait object. Mohr–Coulomb's caps must be given or from Table 1, or
+    /// filled in from the scene first ([`RheologyConfig::fill_from_scale`]); the error names
+    /// the key when `caps = "scene"` had no scale to fill them from.
+    pub fn build(&self) -> Result<Box<dyn Rheology>, String> {
         Ok(match self {
             Self::MohrCoulomb(m) => {
-                let caps = m.resolved_caps(scale).ok_or_else(|| {
+                let caps = m.resolved_caps(None).ok_or_else(|| {
                     "material.rheology.caps = \"scene\" derives the caps from a scene's release or inflow; give critical_speed, zeta_max_rest and zeta_max_flow, or caps = \"lachamp2002_table1\"".to_string()
                 })?;
                 Box::new(MohrCoulombLaw::new(m, caps))
@@ -100,10 +101,7 @@ impl RheologyConfig {
     /// they run (given, from Table 1 or derived).
     pub fn fill_from_scale(&mut self, scale: &FlowScale) -> Option<MohrCoulombCaps> {
         match self {
-            Self::MohrCoulomb(m) => {
-                m.fill_caps(scale);
-                m.resolved_caps(Some(scale))
-            }
+            Self::MohrCoulomb(m) => m.fill_caps(scale),
             Self::MuI(_) | Self::HerschelBulkley(_) | Self::Newtonian(_) => None,
         }
     }

@@ -153,13 +153,14 @@ impl MohrCoulomb {
         }
     }
 
-    /// Fills in the caps not given, from [`MohrCoulomb::caps`] (`scale` for `scene`).
-    pub fn fill_caps(&mut self, scale: &FlowScale) {
-        if let Some(c) = self.resolved_caps(Some(scale)) {
-            self.critical_speed = Some(c.critical_speed);
-            self.zeta_max_rest = Some(c.zeta_max_rest);
-            self.zeta_max_flow = Some(c.zeta_max_flow);
-        }
+    /// Fills in the caps not given, from [`MohrCoulomb::caps`] (`scale` for `scene`); the
+    /// caps as they run, `None` when neither the keys nor `caps` give all three.
+    pub fn fill_caps(&mut self, scale: &FlowScale) -> Option<MohrCoulombCaps> {
+        let c = self.resolved_caps(Some(scale))?;
+        self.critical_speed = Some(c.critical_speed);
+        self.zeta_max_rest = Some(c.zeta_max_rest);
+        self.zeta_max_flow = Some(c.zeta_max_flow);
+        Some(c)
     }
 
     pub(super) fn validate(&self) -> Result<(), String> {
