@@ -34,6 +34,11 @@
 //!   (`talus compare`).
 //! - [`converge`]: one scenario at successive spacings, each result's estimated error against
 //!   the run's cost (`talus converge`).
+//! - [`ensemble`]: many runs of one scenario, its unknowns varied (a grid or a seeded Latin
+//!   hypercube), run locally or as a Slurm array job, reduced to distributions and
+//!   exceedance probabilities with Wilson intervals (`talus ensemble`).
+//! - [`size`](mod@size): the least value of a key (a structure's height) for which a result
+//!   stays within a limit, by bisection, alone or over an ensemble (`talus size`).
 //! - [`validate`]: the verification and validation cases against their references
 //!   (`talus validate`).
 //!
@@ -55,11 +60,13 @@ pub mod bench;
 pub mod compare;
 pub mod converge;
 pub mod depth_averaged;
+pub mod ensemble;
 pub mod math;
 pub mod measure;
 pub mod output;
 pub mod run;
 pub mod scenario;
+pub mod size;
 pub mod sph;
 pub mod terrain;
 pub mod validate;

@@ -45,6 +45,12 @@ enum Command {
     /// loads and k with their differences from the first run, and fronts, envelopes and loads
     /// on the same axes.
     Compare(cli::compare::CompareArgs),
+    /// Many runs of one scenario with its unknowns varied: plan, run (locally, or one Slurm
+    /// task a member), and reduce to distributions and exceedance probabilities.
+    Ensemble(cli::ensemble::EnsembleArgs),
+    /// The least value of a key (a structure's height) for which a result stays within a
+    /// limit, by bisection, alone or over an ensemble.
+    Size(cli::size::SizeArgs),
     /// Sample a DEM along a flow path: the profile z(s) as CSV, and optionally a plot.
     Profile(cli::profile::ProfileArgs),
 }
@@ -59,6 +65,8 @@ fn main() -> ExitCode {
         Command::Report(args) => cli::report::report(args),
         Command::Compare(args) => cli::compare::compare(args),
         Command::Profile(args) => cli::profile::profile(args),
+        Command::Ensemble(args) => cli::ensemble::ensemble(args),
+        Command::Size(args) => cli::size::run(args),
     };
     cli::exit::exit_code(result)
 }

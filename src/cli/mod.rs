@@ -4,10 +4,12 @@
 pub mod bench;
 pub mod compare;
 pub mod converge;
+pub mod ensemble;
 pub mod exit;
 pub mod profile;
 pub mod report;
 pub mod run;
+pub mod size;
 pub mod validate;
 
 use std::path::{Path, PathBuf};

@@ -502,7 +502,7 @@ fn refused(e: RunError, what: &str) -> CliError {
 /// A flag that SIGINT and SIGTERM set, for the run to stop after the step in progress and
 /// write its results; while it is set, a second signal exits at once with [`INTERRUPTED`]
 /// (what is written by then is whole: every file is written complete or not at all).
-fn interrupt_on_signals() -> Arc<AtomicBool> {
+pub(super) fn interrupt_on_signals() -> Arc<AtomicBool> {
     use signal_hook::consts::{SIGINT, SIGTERM};
     use signal_hook::flag;
     let stop = Arc::new(AtomicBool::new(false));

@@ -147,6 +147,20 @@ pub fn claim_hand_over(dir: &Path, force: bool) -> Result<(), RunError> {
 }
 
 impl HandOverSlice {
+    /// The names of the scenario's structures, in its order.
+    pub fn structure_names(&self) -> Vec<String> {
+        self.scenario
+            .structures
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                s.name
+                    .clone()
+                    .unwrap_or_else(|| format!("structure {}", k + 1))
+            })
+            .collect()
+    }
+
     /// The slice's scene, fed by the hydrograph the approach wrote into `approach_dir`; or why
     /// there is none.
     pub fn scene(

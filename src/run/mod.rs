@@ -49,6 +49,7 @@ use crate::measure::FlowRecord;
 use crate::output::resolved::{Origin, Resolved};
 use crate::output::summary::{Status, Summary};
 use crate::output::{OutputError, Tables};
+pub use crate::scenario::scene::APPROACH_DIR;
 use crate::scenario::scene::DepthAveragedScene;
 use crate::scenario::schema::Runs;
 use crate::scenario::{Override, Scenario, ScenarioError, Scene};
