@@ -139,6 +139,42 @@ fn tiny_run_writes_every_output_with_its_definitions() {
 }
 
 #[test]
+fn a_run_logged_to_a_file_prints_progress_lines_with_the_time_left() {
+    // stderr is a pipe here, not a terminal: no bar, a line every --progress-every seconds.
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "tiny.toml", TINY);
+    let out = talus(
+        &[
+            "run",
+            "tiny.toml",
+            "-o",
+            "out",
+            "--no-report",
+            "--progress-every",
+            "0.001",
+        ],
+        dir.path(),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let lines: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.trim_start().starts_with("t = "))
+        .collect();
+    assert!(!lines.is_empty(), "no progress line: {stderr}");
+    assert!(
+        lines.iter().all(|l| l.contains("% )") || l.contains("%)")),
+        "a line without the fraction done: {lines:?}"
+    );
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.contains("to the end time") && l.contains("comes to rest")),
+        "no line says the time left, and that a run may end at rest: {lines:?}"
+    );
+}
+
+#[test]
 fn one_and_two_threads_give_identical_physics() {
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "tiny.toml", TINY);

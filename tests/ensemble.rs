@@ -281,3 +281,76 @@ fn the_least_friction_that_holds_matches_a_brute_force_sweep() {
     assert!(at.holds && at.result.is_some_and(|r| r <= 2700.0));
     assert!(at.load.is_some(), "the load at the answer is reported");
 }
+
+#[test]
+fn sizing_over_an_ensemble_takes_the_fraction_of_its_members() {
+    // Four members (ξ = 1000 … 4000 m/s²); the least μ with runout ≤ 2700 m in at least 3 of
+    // them is the third smallest of the members' own least μ. Each bisection's answer lies
+    // within its tolerance above the threshold it brackets, so the two agree within one
+    // tolerance.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let xi = [1000.0, 2000.0, 3000.0, 4000.0];
+    let file = ensemble_file(
+        dir.path(),
+        "sampling = \"grid\"\n[[vary]]\nkey = \"bed.friction.xi\"\nvalues = [1000.0, 2000.0, 3000.0, 4000.0]\n",
+    );
+    let tol = 0.02;
+    let base = Sizing {
+        scenario: avaalr(),
+        ensemble: None,
+        set: vec!["depth_averaged.dx=6.0".to_string()],
+        key: "bed.friction.mu".into(),
+        from: 0.1,
+        to: 0.4,
+        tolerance: tol,
+        criterion: Criterion::parse("runout_s_m<=2700").expect("criterion"),
+        fraction: 1.0,
+        load: None,
+    };
+    let over = Sizing {
+        ensemble: Some(file),
+        fraction: 0.75,
+        ..base.clone()
+    };
+    let z = size(&over, &dir.path().join("over"), 2, 1, None, &|_| {}).expect("size");
+    let mut own: Vec<f64> = xi
+        .iter()
+        .enumerate()
+        .map(|(k, x)| {
+            let mut s = base.clone();
+            s.set.push(format!("bed.friction.xi={x:?}"));
+            size(&s, &dir.path().join(format!("m{k}")), 1, 1, None, &|_| {})
+                .expect("size")
+                .value
+        })
+        .collect();
+    own.sort_by(|a, b| a.total_cmp(b));
+    assert!(
+        (z.value - own[2]).abs() <= tol + 1e-12,
+        "over the ensemble {} against the members' third least μ {} (all: {own:?})",
+        z.value,
+        own[2]
+    );
+    let at = z.trials.iter().find(|t| t.value == z.value).expect("trial");
+    assert!(at.holding >= 3 && at.members == 4);
+}
+
+#[test]
+fn every_shipped_ensemble_plans() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/ensembles");
+    let mut planned = 0;
+    for entry in std::fs::read_dir(&dir).expect("scenarios/ensembles/ is readable") {
+        let path = entry.expect("an entry").path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let p = plan_of(&path).unwrap_or_else(|e| panic!("{e}"));
+            assert!(
+                p.members.len() >= 200,
+                "{}: {} members",
+                path.display(),
+                p.members.len()
+            );
+            planned += 1;
+        }
+    }
+    assert!(planned >= 2);
+}

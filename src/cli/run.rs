@@ -70,6 +70,10 @@ pub struct RunArgs {
     /// Without it a checkpoint is written only when the run is stopped by Ctrl-C or SIGTERM.
     #[arg(long, value_parser = super::positive)]
     pub checkpoint_every: Option<f64>,
+    /// When stderr is not a terminal (a batch job's log), a progress line every this many
+    /// seconds of wall time, with the time left at the current rate.
+    #[arg(long, default_value_t = 60.0, value_parser = super::positive)]
+    pub progress_every: f64,
 }
 
 /// Runs the scenario, writes its run directory and (unless `--no-report`) its report; a run
@@ -98,6 +102,7 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
         checkpoint_every: args.checkpoint_every,
         quiet: args.quiet,
         no_report: args.no_report,
+        progress_every: args.progress_every,
     };
     part.carry_out(|options, progress| run_scene(scene, options, progress))
 }
@@ -176,6 +181,7 @@ fn run_hand_over_cli(
         checkpoint_every: None,
         quiet: args.quiet,
         no_report: args.no_report,
+        progress_every: args.progress_every,
     };
     part.carry_out(|options, progress| run_scene(scene, options, progress))
 }
@@ -209,10 +215,14 @@ fn depth_averaged_part(
     }
     let bar = progress_bar(args.quiet);
     let bar_ref = bar.clone();
+    let mut log = (bar.is_none() && !args.quiet).then(|| LogLines::new(args.progress_every));
     let mut progress = move |t: f64, t_end: f64| {
         if let Some(b) = &bar_ref {
             b.set_position((1000.0 * t / t_end) as u64);
             b.set_message(format!("t = {t:.3} / {t_end} s"));
+        }
+        if let Some(line) = log.as_mut().and_then(|l| l.due(t, t_end)) {
+            eprintln!("{line}");
         }
     };
     let options = RunOptions {
@@ -307,6 +317,10 @@ pub struct ResumeArgs {
     pub checkpoint_every: Option<f64>,
     /// No start-up line, progress bar or closing summary; errors are still printed.
     #[arg(short, long)]
+    /// When stderr is not a terminal (a batch job's log), a progress line every this many
+    /// seconds of wall time, with the time left at the current rate.
+    #[arg(long, default_value_t = 60.0, value_parser = super::positive)]
+    pub progress_every: f64,
     pub quiet: bool,
     /// Do not draw the plots and the HTML report at the end.
     #[arg(long)]
@@ -331,6 +345,7 @@ pub fn resume(args: ResumeArgs) -> Result<(), CliError> {
         checkpoint_every: args.checkpoint_every,
         quiet: args.quiet,
         no_report: args.no_report,
+        progress_every: args.progress_every,
     };
     part.carry_out(talus::run::resume)
 }
@@ -346,6 +361,8 @@ struct Part {
     checkpoint_every: Option<f64>,
     quiet: bool,
     no_report: bool,
+    /// Wall seconds between the progress lines of a log (stderr not a terminal).
+    progress_every: f64,
 }
 
 impl Part {
@@ -364,9 +381,11 @@ impl Part {
             checkpoint_every,
             quiet,
             no_report,
+            progress_every,
         } = self;
         let bar = progress_bar(quiet);
         let bar_ref = bar.clone();
+        let mut log = (bar.is_none() && !quiet).then(|| LogLines::new(progress_every));
         let interrupt = interrupt_on_signals();
         let heard = Arc::clone(&interrupt);
         let mut told = false;
@@ -375,6 +394,9 @@ impl Part {
             if let Some(b) = &bar_ref {
                 b.set_position((1000.0 * t / t_end) as u64);
                 b.set_message(format!("t = {t:.3} / {t_end} s"));
+            }
+            if let Some(line) = log.as_mut().and_then(|l| l.due(t, t_end)) {
+                eprintln!("{line}");
             }
             if let Some(note) = rate.due(t, t_end) {
                 match &bar_ref {
@@ -473,6 +495,51 @@ impl RateNote {
             "  rate: {:.3e} s simulated per wall second; at this rate the end time is {} away (sooner if the flow comes to rest or to a steady state, later if the step shrinks)",
             (t - t0) / wall,
             wall_time(rest)
+        ))
+    }
+}
+
+/// The progress lines of a run whose stderr is a log, not a terminal: one every `every`
+/// seconds of wall time, with the simulated time, the fraction done and the time left to the
+/// end time at the rate of the last interval. A run that ends at rest or at a steady state
+/// (`end.rest_speed`, `end.steady`) may stop well before its end time, and the line says so
+/// rather than promise the end time.
+struct LogLines {
+    every: f64,
+    began: std::time::Instant,
+    /// Wall and simulated time of the last line (s).
+    last: Option<(f64, f64)>,
+}
+
+impl LogLines {
+    fn new(every: f64) -> Self {
+        Self {
+            every,
+            began: std::time::Instant::now(),
+            last: None,
+        }
+    }
+
+    fn due(&mut self, t: f64, t_end: f64) -> Option<String> {
+        let wall = self.began.elapsed().as_secs_f64();
+        let (w0, t0) = *self.last.get_or_insert((0.0, t));
+        if wall - w0 < self.every {
+            return None;
+        }
+        self.last = Some((wall, t));
+        let left = if t > t0 {
+            format!(
+                "{} to the end time at the last {:.0} s's rate (the run ends sooner if the flow comes to rest or to a steady state, where the scenario's end asks for it)",
+                wall_time((wall - w0) * (t_end - t) / (t - t0)),
+                wall - w0
+            )
+        } else {
+            "no simulated time passed since the last line".into()
+        };
+        Some(format!(
+            "  t = {t:.4} / {t_end} s ({:.1} %), {} of wall time; {left}",
+            100.0 * t / t_end,
+            wall_time(wall)
         ))
     }
 }
