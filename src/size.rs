@@ -398,6 +398,27 @@ fn write(s: &Sizing, dir: &Path, trials: &[Trial], sized: Option<&Sized>) -> Res
             "# Sizing {} for {} <= {}\n\n",
             s.key, s.criterion.result, s.criterion.at_most
         );
+        let source = s.ensemble.as_ref().unwrap_or(&s.scenario);
+        let _ = writeln!(
+            md,
+            "Runs of `{}`{}.\n",
+            source
+                .file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            if s.set.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    ", every one with {}",
+                    s.set
+                        .iter()
+                        .map(|x| format!("`{x}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            }
+        );
         let at = trials.iter().find(|t| t.value == z.value);
         let _ = writeln!(
             md,
@@ -419,7 +440,10 @@ fn write(s: &Sizing, dir: &Path, trials: &[Trial], sized: Option<&Sized>) -> Res
                 s.criterion.result,
                 t.result.map_or("–".into(), |v| v.to_string()),
                 name,
-                t.load.map_or("–".into(), |v| v.to_string())
+                t.load.map_or(
+                    "none (the run gives no design value there: its summary.json's assessment says why)".into(),
+                    |v| v.to_string()
+                )
             );
         }
         md.push_str("\nBisection assumes the criterion holds above some value and fails below it; a contradiction among the values tried stops the sizing.\n");
