@@ -226,7 +226,8 @@ pub struct Plan {
     pub ensemble_file: PathBuf,
     /// The scenario, absolute.
     pub scenario: PathBuf,
-    /// SHA-256 of the ensemble file's text.
+    /// SHA-256 of the ensemble file's text followed by the scenario's: a member recorded
+    /// under another is not taken as finished.
     pub ensemble_sha256: String,
     /// The keys set alike in every member, `KEY=VALUE`.
     #[serde(default)]
@@ -347,7 +348,14 @@ impl EnsembleFile {
         let plan = Plan {
             ensemble_file: path.to_path_buf(),
             scenario,
-            ensemble_sha256: super::sha256_hex(text.as_bytes()),
+            // The scenario's text too: a member run from an edited scenario is not reused.
+            ensemble_sha256: super::sha256_hex(
+                format!(
+                    "{text}\n{}",
+                    std::fs::read_to_string(&scenario).unwrap_or_default()
+                )
+                .as_bytes(),
+            ),
             set: self.set.clone(),
             keys: self.vary.iter().map(|v| v.key.clone()).collect(),
             members: values
