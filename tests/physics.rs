@@ -43,9 +43,32 @@ thickness = 0.1
 time = 1.0
 "#;
 
+/// `text` with the virtual lattice continuing each particle's measured pressure gradient
+/// along the walls (`numerics.wall_pressure_along = "measured"`).
+fn measured_along(text: &str) -> String {
+    assert!(text.contains("[numerics]\n"));
+    text.replace(
+        "[numerics]\n",
+        "[numerics]\nwall_pressure_along = \"measured\"\n",
+    )
+}
+
 #[test]
 fn hydrostatic_column_stays_at_rest_with_hydrostatic_pressure() {
-    let mut scene = common::scene(WATER_BOX);
+    hydrostatic_column(WATER_BOX);
+}
+
+#[test]
+fn hydrostatic_column_stays_at_rest_with_the_measured_gradient_along_the_walls() {
+    // Along the box's vertical ends the pressure rises by ρ g per metre: the measured
+    // gradient must give the rows what the hydrostatic increment gives them.
+    hydrostatic_column(&measured_along(WATER_BOX));
+}
+
+/// The water column of `text` settles in 0.2 s and stays at rest, with the hydrostatic
+/// pressure below its first two layers.
+fn hydrostatic_column(text: &str) {
+    let mut scene = common::scene(text);
     let (g, h, dx, rho0): (f64, f64, f64, f64) = (9.81, 0.1, 0.005, 1000.0);
     let solver = &mut scene.solver;
     let mut records = Vec::new();
@@ -320,8 +343,9 @@ fn granular_block_on_40_degrees_moves_as_a_block_held_back_by_tan_27_degrees() {
     // 0.25 s. A bed 20 % less rough moves it 1.51 m (+22 %), a frictionless one 2.5 × as
     // far; a rougher bed changes little, the block then shearing at φ just above it. Table
     // 1's caps: with the scene's (`caps = "scene"`: v_c = V/10 = 0.69 m/s, ζ⁰_max = 397 Pa·s)
-    // the block travels 1.09 m (−12 %), 1.18 m with v_c = 0.2 m/s given: the accelerating
-    // block held at the dead-zone cap loses more than Coulomb's friction (why is not known).
+    // the block travels 1.09 m (−12 %), 1.18 m with v_c = 0.2 m/s given: the stiff block
+    // slides on its bed layer, which the hydrostatic increment along the bed pushes uphill
+    // (the test below, with the measured gradient, holds it to 3 %).
     let mut scene = common::scene(&block_on_slope(40.0));
     let start = centre_of_mass(&scene.solver);
     advance(&mut scene.solver, 1.0, 0.1, &mut Vec::new());
@@ -336,6 +360,44 @@ fn granular_block_on_40_degrees_moves_as_a_block_held_back_by_tan_27_degrees() {
 }
 
 #[test]
+fn granular_block_with_the_scene_caps_slides_at_coulomb_with_the_measured_gradient() {
+    // The block of the test above with the caps derived from the scene (stiff enough to
+    // move as a block) and the walls continuing the block's own pressure gradient along the
+    // bed: its centre of mass travels g (sin θ − cos θ tan δ) t²/2 = 1.2386 m in 1 s within
+    // 3 % (the issue's band for a block on θ > δ; measured 1.2521 m, +1.1 %, the start's
+    // settling included). With the hydrostatic increment along the bed it travels 1.09 m
+    // (−12 %): the rows' pressure, raised downslope as in a pool, pushes the bed layer uphill
+    // and the bed's friction on that push holds it back; with no along-wall increment at all,
+    // 1.2385 m.
+    let text = measured_along(
+        &block_on_slope(40.0).replace("caps = \"lachamp2002_table1\"", "caps = \"scene\""),
+    );
+    let mut scene = common::scene(&text);
+    let start = centre_of_mass(&scene.solver);
+    advance(&mut scene.solver, 1.0, 0.1, &mut Vec::new());
+    let travel = (centre_of_mass(&scene.solver) - start).norm();
+    let (theta, delta) = (40f64.to_radians(), 27f64.to_radians());
+    let block = 0.5 * 9.81 * (theta.sin() - theta.cos() * delta.tan());
+    eprintln!("centre of mass moved {travel:.4} m, a block sliding on the bed {block:.4} m");
+    assert!(
+        ((travel - block) / block).abs() < 0.03,
+        "centre of mass moved {travel} m, a block sliding on the bed {block} m"
+    );
+}
+
+#[test]
+fn granular_block_with_the_measured_gradient_stays_on_15_degrees() {
+    let text = measured_along(
+        &block_on_slope(15.0).replace("caps = \"lachamp2002_table1\"", "caps = \"scene\""),
+    );
+    let mut scene = common::scene(&text);
+    let start = centre_of_mass(&scene.solver);
+    advance(&mut scene.solver, 1.0, 0.1, &mut Vec::new());
+    let travel = (centre_of_mass(&scene.solver) - start).norm();
+    assert!(travel < 2.0 * 0.005, "centre of mass moved {travel} m");
+}
+
+#[test]
 fn granular_block_stays_on_15_degrees() {
     let mut scene = common::scene(&block_on_slope(15.0));
     let start = centre_of_mass(&scene.solver);
@@ -346,9 +408,18 @@ fn granular_block_stays_on_15_degrees() {
 
 #[test]
 fn column_at_rest_loads_its_wall_with_the_hydrostatic_force() {
-    // The water column of the hydrostatic test, settled; the load on the downstream end wall
-    // against ½ ρ₀ g H² (isotropic stress: the pressure is hydrostatic).
-    let mut scene = common::scene(WATER_BOX);
+    column_load(WATER_BOX);
+}
+
+#[test]
+fn column_at_rest_loads_its_wall_with_the_hydrostatic_force_with_the_measured_gradient() {
+    column_load(&measured_along(WATER_BOX));
+}
+
+/// The water column of the hydrostatic test, settled; the load on the downstream end wall
+/// against ½ ρ₀ g H² (isotropic stress: the pressure is hydrostatic).
+fn column_load(text: &str) {
+    let mut scene = common::scene(text);
     let solver = &mut scene.solver;
     while solver.time() < 0.5 {
         solver

@@ -345,17 +345,18 @@ impl EnsembleFile {
             Override::parse("set", setting)
                 .map_err(|m| err(format!("set = \"{setting}\": {m}")))?;
         }
+        // The scenario's text too: a member run from an edited scenario is not reused.
+        let ensemble_sha256 = super::sha256_hex(
+            format!(
+                "{text}\n{}",
+                std::fs::read_to_string(&scenario).unwrap_or_default()
+            )
+            .as_bytes(),
+        );
         let plan = Plan {
             ensemble_file: path.to_path_buf(),
             scenario,
-            // The scenario's text too: a member run from an edited scenario is not reused.
-            ensemble_sha256: super::sha256_hex(
-                format!(
-                    "{text}\n{}",
-                    std::fs::read_to_string(&scenario).unwrap_or_default()
-                )
-                .as_bytes(),
-            ),
+            ensemble_sha256,
             set: self.set.clone(),
             keys: self.vary.iter().map(|v| v.key.clone()).collect(),
             members: values

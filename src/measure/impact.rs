@@ -53,7 +53,13 @@ pub fn structure_loads(solver: &Solver) -> Vec<StructureLoad> {
                     .get(i)
                     .copied()
                     .unwrap_or_else(|| eos.pressure(p.rho[i]));
-                let a = model.acceleration(&c, p.u[i], pr, p.rho[i], p.m[i]);
+                // The pressure gradient the solver's last force pass measured (zero before
+                // the first step, and unless the walls use it).
+                let gamma = solver
+                    .rates()
+                    .get(i)
+                    .map_or(Vec2::zeros(), |r| r.pressure_gradient);
+                let a = model.acceleration(&c, p.u[i], pr, p.rho[i], p.m[i], gamma);
                 if a == Vec2::zeros() {
                     continue;
                 }

@@ -1,8 +1,8 @@
 //! Wall forces, wall friction and the guard that keeps particles out of the solid.
 
-use crate::math::{Real, Vec2};
+use crate::math::{Mat2, Real, Vec2};
 use crate::sph::kernel::CubicSpline;
-use crate::sph::params::{LennardJones, WallForce};
+use crate::sph::params::{LennardJones, WallForce, WallPressureAlong};
 use crate::terrain::walls::{Segment, Walls};
 
 /// The geometry of the walls around one particle, found once per step; the wall force then
@@ -18,6 +18,10 @@ pub struct WallContact {
     /// Virtual lattice, hydrostatic part along the walls: Σ_rows Δx ∫ (t g·t) ∇ₐW dl, t the
     /// coordinate along the wall from the particle's foot (m/s²).
     pub lattice_hydrostatic_along: Vec2,
+    /// Virtual lattice, along the walls for a measured gradient: Σ_rows Δx ∫ t ∇ₐW dl ⊗ t̂,
+    /// t̂ the wall's direction (dimensionless), so that rows whose pressure rises along the
+    /// wall as ρₐ t γ·t̂ push −this · γ. Zero unless `wall_pressure_along = "measured"`.
+    pub lattice_along: Mat2,
     /// Virtual lattice: Ψ = Σ_rows Δx ∫ W dl, the share of the kernel support the wall
     /// cuts away (dimensionless).
     pub virtual_fraction: Real,
@@ -43,6 +47,7 @@ impl WallContact {
         lattice: Vec2::new(0.0, 0.0),
         lattice_hydrostatic: Vec2::new(0.0, 0.0),
         lattice_hydrostatic_along: Vec2::new(0.0, 0.0),
+        lattice_along: Mat2::new(0.0, 0.0, 0.0, 0.0),
         virtual_fraction: 0.0,
         virtual_head: 0.0,
         contact_normals: Vec2::new(0.0, 0.0),
@@ -63,6 +68,8 @@ impl WallContact {
 pub struct WallModel {
     /// Which pressure-compatible force.
     pub force: WallForce,
+    /// How the virtual lattice continues the pressure along a wall.
+    pub along: WallPressureAlong,
     /// Optional Lennard-Jones repulsion (Eq. 16).
     pub repulsion: Option<LennardJones>,
     /// Particle spacing Δx (m): the range r₀ of Eqs. 16 and 21, and the spacing of the
@@ -202,7 +209,11 @@ impl WallModel {
             out.lattice += grad;
             // Pᵦ − Pₐ = ρ g·(y − xₐ), g·(y − xₐ) = −D (g·n) + t (g·t)
             out.lattice_hydrostatic += grad * (-d_row * g_n);
-            out.lattice_hydrostatic_along += grad_t * g_t;
+            if self.along == WallPressureAlong::Measured {
+                out.lattice_along += grad_t * seg.t.transpose();
+            } else {
+                out.lattice_hydrostatic_along += grad_t * g_t;
+            }
             let w_row = dx * kernel.line_integral(d_row, t0, t1);
             out.virtual_fraction += w_row;
             out.virtual_head += w_row * (-d_row * g_n);
@@ -211,9 +222,19 @@ impl WallModel {
     }
 
     /// The wall acceleration (m/s²) on a particle with this wall geometry, velocity `u`
-    /// (m/s), pressure `p` (Pa), density `rho` (kg/m³) and mass `m` (kg/m).
+    /// (m/s), pressure `p` (Pa), density `rho` (kg/m³) and mass `m` (kg/m); `gamma` is its
+    /// pressure gradient over its density, ∇P/ρ (m/s²), from [`pressure_gradient`], read with
+    /// `wall_pressure_along = "measured"` only.
     #[inline]
-    pub fn acceleration(&self, c: &WallContact, u: Vec2, p: Real, rho: Real, m: Real) -> Vec2 {
+    pub fn acceleration(
+        &self,
+        c: &WallContact,
+        u: Vec2,
+        p: Real,
+        rho: Real,
+        m: Real,
+        gamma: Vec2,
+    ) -> Vec2 {
         if !c.touches() {
             return Vec2::zeros();
         }
@@ -241,7 +262,10 @@ impl WallModel {
             // carries at least the hydrostatic pressure of the top particle layer,
             // s = min(1, Pₐ/(ρₐ g Δx/2)): at rest that is every particle, but a film or a splash
             // at P ≈ 0 sliding down a wall is not in hydrostatic balance, and holding it up
-            // would feed it energy.
+            // would feed it energy. With `wall_pressure_along = "measured"` the increment along
+            // the wall is the particle's own gradient instead, s ρₐ t γ·t̂, γ = ∇Pₐ/ρₐ: in a pool
+            // at rest the same, in a layer sliding down a slope (whose pressure does not vary
+            // along it) nothing, where the hydrostatic increment pushes the bed layer uphill.
             //
             // A particle at a wall is taken to carry at least the pressure of the top particle
             // layer, ρ g Δx/2: a lone particle landing on the bed, or the thin tail of a flow,
@@ -258,9 +282,11 @@ impl WallModel {
                     p.max(rho * self.hydrostatic_scale)
                 };
                 let s = (p / (rho * self.hydrostatic_scale)).clamp(0.0, 1.0);
-                acc -= c.lattice * (2.0 * p_wall / rho)
-                    + c.lattice_hydrostatic
-                    + c.lattice_hydrostatic_along * s
+                let along = match self.along {
+                    WallPressureAlong::Hydrostatic => c.lattice_hydrostatic_along,
+                    WallPressureAlong::Measured => c.lattice_along * gamma,
+                };
+                acc -= c.lattice * (2.0 * p_wall / rho) + c.lattice_hydrostatic + along * s
             }
             // Eq. 21 as an acceleration: fₐ/ρₐ = Pₐ/(ρₐ √(mₐ/ρₐ)) along each merged normal,
             // P taken non-negative as in the paper.
@@ -286,6 +312,23 @@ impl WallModel {
             WallForce::Lachamp => 0.0,
         }
     }
+}
+
+/// A particle's pressure gradient over its density, γ = ∇Pₐ/ρₐ (m/s²), from its neighbours'
+/// sums `num` = Σᵦ Vᵦ (Pᵦ − Pₐ) ∇ₐW and `moment` = Σᵦ Vᵦ ∇ₐW ⊗ (xᵦ − xₐ): the renormalised
+/// gradient M⁻¹ num (Randles & Libersky 1996), exact for a linear pressure field however a
+/// wall truncates the kernel. Zero where M is too near singular to invert.
+#[inline]
+pub fn pressure_gradient(num: Vec2, moment: Mat2, rho: Real) -> Vec2 {
+    // M is the identity for a full, regular support and about half of it where a wall cuts
+    // the support in two; a determinant below 1 % of the identity's means the neighbours
+    // span one direction only.
+    if moment.determinant().abs() < 1e-2 {
+        return Vec2::zeros();
+    }
+    moment
+        .try_inverse()
+        .map_or(Vec2::zeros(), |inv| inv * num / rho)
 }
 
 /// Merges pushes (magnitude, unit normal), nearest wall first, so that two walls pushing the

@@ -38,6 +38,9 @@ pub struct Numerics {
     /// The wall force. Default `virtual_lattice`.
     #[serde(default)]
     pub wall_force: WallForce,
+    /// How the virtual lattice continues the pressure along a wall. Default `hydrostatic`.
+    #[serde(default)]
+    pub wall_pressure_along: WallPressureAlong,
     /// Optional Lennard-Jones repulsion of Eq. 16 added to the wall force (Monaghan 1994).
     /// Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -143,6 +146,25 @@ pub enum ViscousStep {
     CapViscosity,
 }
 
+/// How the virtual lattice's pressure varies along a wall (`numerics.wall_pressure_along`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WallPressureAlong {
+    /// Hydrostatically, Pᵦ − Pₐ ⊇ ρₐ g·t̂ t, as in a pool at rest. Right for a fluid at rest
+    /// against a sloping or vertical wall; for a layer sliding down a slope, whose pressure
+    /// does not vary along it, it pushes the bed layer uphill with ρ g sin θ of the rows'
+    /// pressure, and the bed's Coulomb friction on that push slows a granular block on 40°
+    /// by 12 % (docs/model.md).
+    #[default]
+    Hydrostatic,
+    /// With the particle's own pressure gradient, measured from its neighbours (the
+    /// renormalised SPH gradient, exact for a linear field): Pᵦ − Pₐ ⊇ ρₐ t γ·t̂,
+    /// γ = ∇Pₐ/ρₐ. In a pool at rest that is the hydrostatic increment; in a sliding layer
+    /// it is what the layer's own pressure does. It costs a second pass over the neighbours
+    /// of the particles a wall reaches.
+    Measured,
+}
+
 /// How a wall pushes the particles near it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -204,6 +226,7 @@ impl Numerics {
             artificial_viscosity: ArtificialViscosity::default(),
             gravity: default_gravity(),
             wall_force: WallForce::default(),
+            wall_pressure_along: WallPressureAlong::default(),
             wall_repulsion: None,
             tension: false,
             gradient_correction: false,

@@ -6,7 +6,9 @@ use rayon::prelude::*;
 
 use super::gradient_pass::Stress;
 use super::{MIN_CHUNK, Solver};
-use crate::math::{Real, Vec2};
+use crate::math::{Mat2, Real, Vec2};
+use crate::sph::boundary;
+use crate::sph::params::{WallForce, WallPressureAlong};
 
 /// σ/ρ² (xx, xz, zz) with σ = −P I + τ (Eq. 10).
 #[inline(always)]
@@ -65,6 +67,8 @@ impl Solver {
             &self.minus_p_over_rho2,
         );
         let (wall_model, gravity) = (&self.wall_model, self.gravity);
+        let measured = wall_model.force == WallForce::VirtualLattice
+            && wall_model.along == WallPressureAlong::Measured;
         let grad_table = &self.grad_table;
         let contacts = &self.wall_contacts;
         let h = kernel.h;
@@ -110,8 +114,26 @@ impl Solver {
                         acc += gw * (mj * (isoi + iso[j] - pi));
                     }
                 });
-                let wall_acc = wall_model.acceleration(contacts.get(i), ui, pressure[i], rhoi, mi);
+                let contact = contacts.get(i);
+                // The pressure gradient the virtual rows continue along the wall: a second,
+                // short pass over the neighbours of the particles a wall reaches.
+                let gamma = if measured && contact.touches() {
+                    let (mut num, mut moment) = (Vec2::zeros(), Mat2::zeros());
+                    let pi = pressure[i];
+                    cells.for_each_listed(i, &particles.x, |j, r, r2| {
+                        let gw = r * grad_table.factor(r2);
+                        let vj = particles.m[j] / particles.rho[j];
+                        num += gw * (vj * (pressure[j] - pi));
+                        // xᵦ − xₐ = −r.
+                        moment -= gw * r.transpose() * vj;
+                    });
+                    boundary::pressure_gradient(num, moment, rhoi)
+                } else {
+                    Vec2::zeros()
+                };
+                let wall_acc = wall_model.acceleration(contact, ui, pressure[i], rhoi, mi, gamma);
                 out.wall_acc = wall_acc;
+                out.pressure_gradient = gamma;
                 out.acc = acc + gravity + wall_acc;
                 out.acc.norm_squared()
             })

@@ -63,6 +63,10 @@ pub struct Rates {
     pub acc: Vec2,
     /// Wall acceleration alone (m/s²).
     pub wall_acc: Vec2,
+    /// ∇P/ρ from the neighbours, which the virtual lattice continues along the wall with
+    /// `numerics.wall_pressure_along = "measured"` (m/s²); zero otherwise, and for a particle
+    /// no wall reaches.
+    pub pressure_gradient: Vec2,
     /// dρ/dt, walls included (kg/m³/s).
     pub drho: Real,
     /// Neighbours within 2h, itself excluded.
@@ -171,6 +175,7 @@ impl Solver {
         let kernel = CubicSpline::new(numerics.h());
         let wall_model = WallModel {
             force: numerics.wall_force,
+            along: numerics.wall_pressure_along,
             repulsion: numerics.wall_repulsion,
             dx: numerics.dx,
             hydrostatic_scale: numerics.gravity.max(1e-12) * 0.5 * numerics.dx,
