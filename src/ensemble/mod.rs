@@ -7,7 +7,7 @@
 //! - [`sample`]: the seeded generator, the strata and the quantile functions.
 //! - [`member`]: one member run into `members/NNNN/`, any model, and its `member.json`; the
 //!   local runner, which skips members already finished (so a stopped ensemble resumes).
-//! - [`reduce`]: the members' results to `results.csv`, the empirical CDFs, the exceedance
+//! - [`reduce`](mod@reduce): the members' results to `results.csv`, the empirical CDFs, the exceedance
 //!   probabilities along the path and of the design load, with Wilson intervals, as CSV,
 //!   GeoJSON, plots and `ensemble.md`.
 //! - [`slurm`]: the array job that runs the members on a cluster.
