@@ -270,9 +270,10 @@ pub fn run_member(
 }
 
 /// Runs every member of `plan` not yet finished into `dir`, `jobs` at a time with `threads`
-/// worker threads each, in member order; `done(number, record)` is called as each ends. When
-/// `interrupt` is set the members in progress stop (and run again next time) and no more
-/// start. Returns the members that finished, in any order.
+/// worker threads each, in member order; `done(number, record)` is called as each one run
+/// now ends (not for those finished before). When `interrupt` is set the members in progress
+/// stop (and run again next time) and no more start. Returns the members that finished,
+/// before or now, in any order.
 pub fn run_members(
     plan: &Plan,
     dir: &Path,
@@ -297,6 +298,13 @@ pub fn run_members(
                     let Some(m) = plan.members.get(k) else {
                         return;
                     };
+                    // A member finished before is taken as it is, without a `done` call.
+                    if let Some(r) = finished(plan, dir, m.number) {
+                        if let Ok(mut v) = results.lock() {
+                            v.push(r);
+                        }
+                        continue;
+                    }
                     match run_member(plan, dir, m.number, threads, Some(stop.clone())) {
                         Ok(Some(r)) => {
                             done(m.number, &r);
