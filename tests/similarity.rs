@@ -96,7 +96,12 @@ impl Dimensionless {
 }
 
 fn run_at(l: Real, rheology: &str) -> Dimensionless {
-    let (outcome, dir) = common::run(&scene(l, rheology), 2);
+    run_scene_at(l, &scene(l, rheology))
+}
+
+/// The dimensionless results of the scene `text` at scale `l`.
+fn run_scene_at(l: Real, text: &str) -> Dimensionless {
+    let (outcome, dir) = common::run(text, 2);
     assert!(outcome.failure.is_none(), "L = {l}: {:?}", outcome.failure);
     let s = &outcome.summary;
     let wall = &s.structures[0];
@@ -226,6 +231,37 @@ fn at_four_decades_of_scale_the_scene_caps_hold_within_3_percent() {
     for (k, (name, spread)) in spreads(&runs).into_iter().enumerate() {
         eprintln!("{name}: spread {:.2} %", 100.0 * spread);
         if k < 3 {
+            assert!(
+                spread.is_finite() && spread < 0.03,
+                "{name} differs by {:.1} % over the four scales: {runs:?}",
+                100.0 * spread
+            );
+        }
+    }
+}
+
+#[test]
+fn with_the_measured_wall_gradient_the_settled_load_holds_within_3_percent_too() {
+    // The same four decades with the walls continuing the flow's own pressure gradient
+    // (`numerics.wall_pressure_along = "measured"`) instead of the hydrostatic increment,
+    // which the wall face applies to a deposit that was an impact a moment before. The
+    // runout and the deposit hold as with the default (measured 0.02, 0.31, 2.63 %), and so
+    // does the settled force (1.33 %, against 14 % with the default); the impulse spreads
+    // 3.9 %, the peak force 14 % and k_peak still by a factor 20 (reported, not held).
+    let runs: Vec<Dimensionless> = SCALES
+        .iter()
+        .map(|&l| {
+            let text = scene(l, SCENE_CAPS).replace(
+                "viscous_step = \"cap_viscosity\"\n",
+                "viscous_step = \"cap_viscosity\"\nwall_pressure_along = \"measured\"\n",
+            );
+            assert!(text.contains("measured"));
+            run_scene_at(l, &text)
+        })
+        .collect();
+    for (k, (name, spread)) in spreads(&runs).into_iter().enumerate() {
+        eprintln!("{name}: spread {:.2} %", 100.0 * spread);
+        if k < 4 {
             assert!(
                 spread.is_finite() && spread < 0.03,
                 "{name} differs by {:.1} % over the four scales: {runs:?}",
