@@ -354,3 +354,27 @@ fn every_shipped_ensemble_plans() {
     }
     assert!(planned >= 2);
 }
+
+#[test]
+fn a_bad_variation_is_an_input_error_of_the_command_line() {
+    // Exit 2 (bad input), the key named, nothing planned.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = ensemble_file(
+        dir.path(),
+        "members = 4\n[[vary]]\nkey = \"bed.friction.mu\"\nnormal = { mean = 0.2, sd = -0.05 }\n",
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_talus"))
+        .args(["ensemble", "plan"])
+        .arg(&path)
+        .arg("-o")
+        .arg(dir.path().join("out"))
+        .output()
+        .expect("talus runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("bed.friction.mu") && stderr.contains("spread"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("out").join("plan.json").exists());
+}
