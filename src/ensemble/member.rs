@@ -223,7 +223,7 @@ pub fn run_member(
                 Err(crate::run::NoSlice::NotReached { runout_s_m, .. }) => {
                     // Nothing reached the kept part: no load on any structure, the runout the
                     // approach's.
-                    let mut results = vec![runout_result(*runout_s_m, a.runout.travel_angle_deg)];
+                    let mut results = vec![runout_result(*runout_s_m)];
                     for name in &structures {
                         results.extend(structure_results(name, None));
                     }
@@ -358,7 +358,7 @@ fn result(name: impl Into<String>, v: Option<Real>, definition: impl Into<String
     }
 }
 
-fn runout_result(runout_s_m: Real, _travel_angle: Real) -> MemberResult {
+fn runout_result(runout_s_m: Real) -> MemberResult {
     result(
         "runout_s_m",
         value(runout_s_m),
@@ -368,7 +368,7 @@ fn runout_result(runout_s_m: Real, _travel_angle: Real) -> MemberResult {
 
 fn runout_results(r: &crate::measure::runout::Runout) -> Vec<MemberResult> {
     let mut v = vec![
-        runout_result(r.runout_s_m, r.travel_angle_deg),
+        runout_result(r.runout_s_m),
         result(
             "travel_angle_deg",
             value(r.travel_angle_deg),

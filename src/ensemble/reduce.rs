@@ -115,12 +115,14 @@ pub fn reduce(dir: &Path, partial: bool) -> Result<Reduced, EnsembleError> {
     }
     let load = load_exceedance(&plan, &completed, &names, z);
     if let Some((name, rows)) = &load {
-        files.push(write_load(dir, name, rows, completed.len(), c)?);
+        let counted = sorted_values(&completed, name).len();
+        files.push(write_load(dir, name, rows, counted, c)?);
     }
+    let load_name = load.as_ref().map(|l| l.0.as_str());
     files.extend(write_charts(
         dir,
         &completed,
-        &names,
+        load_name,
         along.as_ref(),
         &plan,
         c,
@@ -496,11 +498,13 @@ fn load_exceedance(
     Some((name, rows))
 }
 
+/// `load_exceedance.csv`; `n` is the number of members that have the load, which every
+/// fraction is over.
 fn write_load(
     dir: &Path,
     name: &str,
     rows: &LoadRows,
-    members: usize,
+    n: usize,
     c: Real,
 ) -> Result<PathBuf, EnsembleError> {
     let mut t = format!(
@@ -508,7 +512,6 @@ fn write_load(
         100.0 * c
     );
     t.push_str("value,members_exceeding,members,p_exceed,p_low,p_high\n");
-    let n = rows.first().map_or(members, |_| members);
     for (x, k, p, lo, hi) in rows {
         let _ = writeln!(t, "{x},{k},{n},{p},{lo},{hi}");
     }
@@ -522,19 +525,18 @@ fn write_load(
 fn write_charts(
     dir: &Path,
     completed: &[&MemberRecord],
-    names: &[(String, String)],
+    load: Option<&str>,
     along: Option<&AlongPath>,
     plan: &Plan,
     c: Real,
 ) -> Result<Vec<PathBuf>, EnsembleError> {
     let z = normal_quantile(1.0 - 0.5 * (1.0 - c));
     let mut files = Vec::new();
-    let load = load_exceedance(plan, completed, names, z).map(|l| l.0);
     let mut charted = vec!["runout_s_m".to_string()];
     if let Some(l) = load
         && l != "runout_s_m"
     {
-        charted.push(l);
+        charted.push(l.to_string());
     }
     for name in charted {
         let v = sorted_values(completed, &name);
