@@ -6,8 +6,8 @@
 use talus::depth_averaged::{BasalFriction, DepthAveraged, Params};
 use talus::math::Real;
 use talus::validate::depth_averaged::{
-    dam_break, incline, parabolic_cap, pouliquen_layer, pouliquen_steady_speed, run_to,
-    voellmy_layer,
+    dam_break, incline, parabolic_cap, parabolic_cap_with, pouliquen_layer, pouliquen_steady_speed,
+    run_to, voellmy_layer,
 };
 
 const G: Real = 9.81;
@@ -232,4 +232,167 @@ fn the_pouliquen_law_is_the_depth_averaged_models_and_named_elsewhere() {
         let e = Scenario::parse(&text, path).unwrap_err().to_string();
         assert!(e.contains(says), "expected {says:?} in: {e}");
     }
+}
+
+/// Savage & Hutter's earth pressure: the parabolic cap keeps its similarity solution with the
+/// active k while it stretches and with the passive k while it is compressed, and each run is
+/// told apart from the isotropic k = 1 by more than the band.
+#[test]
+fn savage_hutter_s_earth_pressure_is_active_on_a_stretching_cap_and_passive_on_a_compressed_one() {
+    use talus::depth_averaged::EarthPressure;
+    // φ = 35° on the cap's bed, δ = 25°: k_act = 0.706, k_pass = 3.256.
+    let earth = EarthPressure::savage_hutter(35.0, 25.0).unwrap();
+    let EarthPressure::SavageHutter { active, passive } = earth else {
+        unreachable!()
+    };
+    // Stretching from rest of its half-length, as the isotropic cap (2 s).
+    let (rms, l, rear) = parabolic_cap_with(0.05, earth, active, 0.0, 2.0);
+    let (rms_iso, _, _) = parabolic_cap_with(0.05, earth, 1.0, 0.0, 2.0);
+    eprintln!("stretching: k_act = {active}: RMS {rms} (against k = 1: {rms_iso}), L = {l} m");
+    assert!(rear > 0.0, "every part must move downhill for the solution");
+    // The band of the isotropic cap, 5 % RMS of its height.
+    assert!(rms <= 0.05, "RMS {rms}");
+    assert!(rms_iso > 0.05, "k = 1 must miss the band: {rms_iso}");
+    // Compressed: the half-length shrinking at 5 m/s, for 0.3 s while it still shrinks (the
+    // passive pressure turns it at about 0.5 s).
+    let (rms, l, rear) = parabolic_cap_with(0.05, earth, passive, -5.0, 0.3);
+    let (rms_iso, _, _) = parabolic_cap_with(0.05, earth, 1.0, -5.0, 0.3);
+    eprintln!("compressed: k_pass = {passive}: RMS {rms} (against k = 1: {rms_iso}), L = {l} m");
+    assert!(rear > 0.0);
+    assert!(l < 5.0, "the cap must still be compressed: L = {l} m");
+    assert!(rms <= 0.05, "RMS {rms}");
+    assert!(rms_iso > 0.05, "k = 1 must miss the band: {rms_iso}");
+}
+
+/// Cohesion c adds c/(ρh) to the basal deceleration: a 1 m layer on 30° with δ = 20° and
+/// c = 300 Pa accelerates at g (sin θ − cos θ tan δ) − c/(ρh) in its middle, and with
+/// c = 1000 Pa, more than ρ g h (sin θ − cos θ tan δ) = 544 Pa, it does not start.
+#[test]
+fn cohesion_slows_a_layer_by_c_over_rho_h_and_holds_one_thinner_than_its_yield_depth() {
+    let (theta_deg, delta_deg, h): (Real, Real, Real) = (30.0, 20.0, 1.0);
+    let (theta, delta) = (theta_deg.to_radians(), delta_deg.to_radians());
+    let rho = Params::default().density;
+    let layer = |cohesion: Real| {
+        DepthAveraged::new(
+            incline(theta_deg, 1000.0),
+            BasalFriction::Coulomb { angle: delta_deg },
+            Params {
+                cohesion,
+                ..Params::default()
+            },
+            (50.0, 250.0),
+            0.5,
+            |_| h,
+        )
+    };
+    let mut model = layer(300.0);
+    let t = 5.0;
+    run_to(&mut model, t);
+    let c = model.column();
+    let middle = (0..c.len())
+        .min_by(|&i, &j| {
+            (c.xi[i] - 150.0 - 0.0)
+                .abs()
+                .total_cmp(&(c.xi[j] - 150.0).abs())
+        })
+        .unwrap();
+    // The middle keeps its depth until the rarefactions from the ends (2.9 m/s) reach it, after
+    // 34 s. That depth is the kernel sum's on a uniform row, which is h to within the
+    // dam break's depth band at this spacing (it is 0.6 % high here); the deceleration is
+    // c over the depth the model has.
+    let depth = c.sigma[middle] / rho;
+    assert!((depth - h).abs() <= 0.01 * h, "kernel-sum depth {depth} m");
+    let a = G * (theta.sin() - theta.cos() * delta.tan()) - 300.0 / (rho * depth);
+    let expected = a * t;
+    eprintln!(
+        "middle at {t} s: {} m/s, closed form {expected} m/s",
+        c.u[middle]
+    );
+    // Constant deceleration: the step integrates it exactly, to rounding.
+    assert!(
+        (c.u[middle] - expected).abs() <= 1e-9 * expected,
+        "{}",
+        c.u[middle]
+    );
+    let mut held = layer(1000.0);
+    run_to(&mut held, 2.0);
+    let fastest = held
+        .column()
+        .u
+        .iter()
+        .fold(0.0, |a: Real, u| a.max(u.abs()));
+    assert_eq!(fastest, 0.0, "a layer under its yield depth moves");
+}
+
+/// The channel's width: in a constant width the depths and speeds are those per metre of
+/// width and the masses scale with it; where it widens, a layer at rest of uniform depth
+/// feels no force along the bed (the banks take the pressure's difference), which it would
+/// without the banks' reaction.
+#[test]
+fn a_channel_width_changes_the_mass_a_depth_makes_and_its_banks_hold_a_layer_at_rest() {
+    use talus::depth_averaged::Width;
+    let dam_break = |width: Width| {
+        let mut model = DepthAveraged::new(
+            incline(30.0, 40.0),
+            BasalFriction::Coulomb { angle: 20.0 },
+            Params::default(),
+            (5.0, 15.0),
+            0.05,
+            |_| 1.0,
+        )
+        .with_width(width);
+        let mass = model.mass();
+        run_to(&mut model, 1.0);
+        (model, mass)
+    };
+    let (one, m1) = dam_break(Width::default());
+    let (wide, m20) = dam_break(Width::Constant(20.0));
+    assert!((m20 / m1 - 20.0).abs() < 1e-12, "{m20} / {m1}");
+    assert_eq!(one.steps(), wide.steps());
+    for x in [10.0, 14.0, 16.0, 18.0] {
+        let (a, b) = (one.depth_at(x), wide.depth_at(x));
+        assert!((a - b).abs() <= 1e-9 * a.max(1e-3), "ξ = {x}: {a} vs {b}");
+    }
+    for (a, b) in one.column().u.iter().zip(&wide.column().u) {
+        assert!((a - b).abs() <= 1e-9, "{a} vs {b}");
+    }
+
+    // A flat frictionless bed, 1 m deep from 5 to 45 m, in a channel widening from 2 to 6 m
+    // between 15 and 35 m: uniform depth, so k g ∂h/∂ξ = 0 and the interior must not move. The
+    // section's pressure force F grows with W, so without the banks' reaction it would be
+    // pushed at ½ k g h W'/W (0.25 to 0.5 m/s² here).
+    let widening = Width::Profile {
+        xi: vec![15.0, 35.0],
+        width: vec![2.0, 6.0],
+    };
+    let mut pool = DepthAveraged::new(
+        incline(0.0, 60.0),
+        BasalFriction::None,
+        Params::default(),
+        (5.0, 45.0),
+        0.05,
+        |_| 1.0,
+    )
+    .with_width(widening.clone());
+    let dt = 1e-4;
+    pool.step(dt);
+    let c = pool.column();
+    let mut worst: Real = 0.0;
+    for i in 0..c.len() {
+        // Two smoothing lengths inside the widening's ends, where W' jumps.
+        if (16.0..=34.0).contains(&c.xi[i]) {
+            let (w, rate) = widening.at(c.xi[i]);
+            let bank = 0.5 * G * 1.0 * rate / w;
+            worst = worst.max((c.u[i] / dt).abs() / bank);
+            // The kernel sum's depth on a uniform row, as in the layer above (0.6 % high).
+            let h = c.sigma[i] / pool_density();
+            assert!((h - 1.0).abs() <= 0.01, "ξ = {}: depth {h} m", c.xi[i]);
+        }
+    }
+    eprintln!("largest acceleration in the widening: {worst} of the banks' reaction");
+    assert!(worst < 0.05, "{worst}");
+}
+
+fn pool_density() -> Real {
+    Params::default().density
 }

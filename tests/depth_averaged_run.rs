@@ -134,6 +134,38 @@ fn a_depth_averaged_run_writes_the_same_files_at_one_and_two_threads() {
     }
 }
 
+/// A channel of 40 m, narrowing to 20 m on the runout, with Savage and Hutter's earth
+/// pressure and a cohesion: the masses are over the width, the depths are not, and the
+/// summary says both.
+#[test]
+fn a_run_in_a_channel_with_savage_hutter_pressure_and_cohesion_keeps_its_mass_over_the_width() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SLOPE.replace(
+        "dx = 1.0",
+        "dx = 1.0\nwidth = [[0.0, 40.0], [600.0, 40.0], [800.0, 20.0]]\ninternal_friction_angle = 30.0\ncohesion = 50.0",
+    );
+    let s = run_in(dir.path(), &text, 2);
+    // 100 m of chainage on the 1:2 slope is 100 √1.25 m of bed, 2 m deep, 40 m wide, at
+    // 300 kg/m³.
+    let released = 100.0 * 1.25f64.sqrt() * 2.0 * 40.0 * 300.0;
+    let initial = s.mass_balance.initial_kg_per_m;
+    assert!((initial / released - 1.0).abs() < 1e-9, "{initial}");
+    assert!(s.mass_balance.relative_error.abs() < 1e-12);
+    let json = std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap();
+    assert!(json.contains("masses are over the width"), "{json}");
+    assert!(
+        json.contains("k_act = 0.") && json.contains("k_pass = "),
+        "{json}"
+    );
+    // The depth at the upper station is the flow's, not the mass per metre: a 2 m release
+    // thins as it spreads, so it passes shallower than 2 m.
+    let upper = &s.stations[0];
+    assert!(
+        upper.peak_depth_m > 0.1 && upper.peak_depth_m < 2.0,
+        "{upper:?}"
+    );
+}
+
 #[test]
 fn talus_run_picks_the_model_the_scenario_configures() {
     let dir = tempfile::tempdir().unwrap();
@@ -207,6 +239,33 @@ fn what_the_depth_averaged_model_has_no_form_for_is_refused_naming_the_key() {
                 "rest_speed = 0.01\nsteady_window = 5.0",
             ),
             "end.steady_window",
+        ),
+        (
+            SLOPE.replace("dx = 1.0", "dx = 1.0\ninternal_friction_angle = 15.0"),
+            "depth_averaged.internal_friction_angle",
+        ),
+        (
+            SLOPE.replace(
+                "dx = 1.0",
+                "dx = 1.0\ninternal_friction_angle = 30.0\nearth_pressure = 0.8",
+            ),
+            "earth_pressure",
+        ),
+        (
+            SLOPE.replace("dx = 1.0", "dx = 1.0\ncohesion = -5.0"),
+            "depth_averaged.cohesion",
+        ),
+        (
+            SLOPE.replace("dx = 1.0", "dx = 1.0\nwidth = [[0.0, 20.0], [0.0, 30.0]]"),
+            "depth_averaged.width[2]",
+        ),
+        (
+            SLOPE.replace("dx = 1.0", "dx = 1.0\nwidth = [[0.0, 20.0], [500.0, 0.0]]"),
+            "depth_averaged.width[2]",
+        ),
+        (
+            SLOPE.replace("dx = 1.0", "dx = 1.0\nwidth = 0.0"),
+            "depth_averaged.width",
         ),
     ];
     for (k, (text, key)) in cases.iter().enumerate() {

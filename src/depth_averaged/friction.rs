@@ -69,6 +69,17 @@ impl BasalFriction {
         }
     }
 
+    /// The bed's friction angle δ (degrees) as Savage and Hutter's earth pressure reads it:
+    /// Coulomb's δ, Voellmy's arctan μ, Pouliquen's δ₁ (a layer at rest), 0 without friction.
+    pub fn bed_angle(&self) -> Real {
+        match *self {
+            Self::None => 0.0,
+            Self::Coulomb { angle } => angle,
+            Self::Voellmy { mu, .. } => mu.atan().to_degrees(),
+            Self::Pouliquen { delta1, .. } => delta1,
+        }
+    }
+
     /// Whether the dry coefficient depends on the layer's speed (Pouliquen's law).
     pub fn depends_on_speed(&self) -> bool {
         matches!(self, Self::Pouliquen { .. })

@@ -10,9 +10,11 @@
 //! the closed forms it is checked against.
 
 pub mod bed;
+pub mod channel;
 pub mod friction;
 pub mod solver;
 
 pub use bed::Bed;
+pub use channel::{EarthPressure, Width};
 pub use friction::BasalFriction;
 pub use solver::{Column, DepthAveraged, DepthAveragedStep, Params};

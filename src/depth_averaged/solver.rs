@@ -1,27 +1,33 @@
 //! The thickness-integrated SPH step along the bed.
 //!
 //! Each particle i sits at arc length ξᵢ on the bed, moves along it at uᵢ and carries the mass
-//! mᵢ per metre of width (kg/m). Its areal density and depth are kernel sums
+//! mᵢ (kg) over the channel's width W(ξ) (1 m by default, so that the mass is per metre of
+//! width, as in the slice). Its line density, areal density and depth are kernel sums
 //!
-//!   σᵢ = Σⱼ mⱼ W(ξᵢ − ξⱼ, ℓᵢ)   (kg/m²),   hᵢ = σᵢ/ρ,
+//!   λᵢ = Σⱼ mⱼ W(ξᵢ − ξⱼ, ℓᵢ)   (kg/m),   σᵢ = λᵢ/W(ξᵢ)   (kg/m²),   hᵢ = σᵢ/ρ,
 //!
-//! with a smoothing length that follows the particle spacing, ℓᵢ = η mᵢ/σᵢ. The Savage–Hutter
+//! with a smoothing length that follows the particle spacing, ℓᵢ = η mᵢ/λᵢ. The Savage–Hutter
 //! momentum balance along the bed (Savage & Hutter 1991; with the curvature of Gray, Wieland &
-//! Hutter 1999),
+//! Hutter 1999), in a channel of width W (the [`super::channel`] module),
 //!
-//!   du/dt = g sin θ − (1/(ρh)) ∂(½ k ρ g cos θ h²)/∂ξ − τ_b/(ρh),
-//!   σₙ = ρ h (g cos θ − u² dθ/dξ),
+//!   du/dt = g sin θ − (1/λ) (∂F/∂ξ − ½ k ρ g cos θ h² ∂W/∂ξ) − τ_b/(ρh),
+//!   F = ½ k ρ g cos θ h² W,   σₙ = ρ h (g cos θ − u² dθ/dξ),
 //!
-//! is the 1D SPH equation of a barotropic fluid with P = ½ k g cos θ σ²/ρ (N/m):
+//! is the 1D SPH equation of a barotropic fluid of density λ and pressure F = ½ k g cos θ σ² W/ρ
+//! (N), with the banks' reaction beside it:
 //!
-//!   duᵢ/dt = g sin θᵢ − Σⱼ mⱼ (Pᵢ/σᵢ² + Pⱼ/σⱼ² + Πᵢⱼ) ∂W(ξᵢ − ξⱼ, ℓᵢⱼ)/∂ξᵢ,
+//!   duᵢ/dt = g sin θᵢ − Σⱼ mⱼ (Fᵢ/λᵢ² + Fⱼ/λⱼ² + Πᵢⱼ) ∂W(ξᵢ − ξⱼ, ℓᵢⱼ)/∂ξᵢ
+//!            + Fᵢ (∂W/∂ξ)ᵢ/(Wᵢ λᵢ),
 //!
-//! ℓᵢⱼ = ½(ℓᵢ + ℓⱼ) and Πᵢⱼ Monaghan's artificial viscosity, so that momentum is exchanged in
-//! equal and opposite pairs. The basal shear is applied after the explicit part, implicitly:
-//! the velocity-squared part of Voellmy as u ← u/(1 + Δt (g/ξ)|u|/h), the dry part as a
-//! deceleration that can stop a particle but never reverse it (a particle at rest stays at
-//! rest while the driving force is below the friction), so that neither sets the step. The
-//! step is Δt = C min ℓᵢ/(|uᵢ| + cᵢ), cᵢ = √(k g cos θ hᵢ): no sound speed.
+//! ℓᵢⱼ = ½(ℓᵢ + ℓⱼ) and Πᵢⱼ Monaghan's artificial viscosity, so that, in a channel of constant
+//! width, momentum is exchanged in equal and opposite pairs. k is a constant or Savage &
+//! Hutter's active/passive pair, chosen per particle by the sign of the SPH stretching
+//! ∂u/∂ξ. The basal shear is applied after the explicit part, implicitly:
+//! the velocity-squared part of Voellmy as u ← u/(1 + Δt (g/ξ)|u|/h), the dry part and the
+//! cohesion c as a deceleration μ σₙ/σ + c/σ that can stop a particle but never reverse it (a
+//! particle at rest stays at rest while the driving force is below the resistance), so that
+//! neither sets the step. The step is Δt = C min ℓᵢ/(|uᵢ| + cᵢ), cᵢ = √(kᵢ g cos θ hᵢ): no
+//! sound speed.
 //!
 //! Every sum is a gather over the particles in arc-length order, so a step gives the same bits
 //! at any number of threads.
@@ -30,6 +36,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::bed::Bed;
+use super::channel::{EarthPressure, Width};
 use super::friction::BasalFriction;
 use crate::math::Real;
 
@@ -57,6 +64,16 @@ pub struct Params {
     pub artificial_viscosity: Real,
     /// Add the bed curvature's centrifugal part −u² dθ/dξ to the normal stress. Default true.
     pub curvature: bool,
+    /// Basal cohesion c (Pa): a shear stress the bed resists with whatever the normal stress,
+    /// added to the friction's τ_b; like the dry friction it stops a particle but never
+    /// reverses it. Default 0.
+    pub cohesion: Real,
+    /// The smoothing length of the stretching ∂u/∂ξ whose sign chooses Savage and Hutter's
+    /// active or passive k, over each particle's own (dimensionless). Default 4. At 1 the sign
+    /// follows the particles' noise: a fifth of a spreading parabolic cap's particles turn
+    /// passive and its depth misses the similarity solution by 15 % RMS; at 4 by 0.6 %
+    /// (docs/validation.md).
+    pub stretching_smoothing: Real,
 }
 
 impl Default for Params {
@@ -70,6 +87,8 @@ impl Default for Params {
             courant: 0.4,
             artificial_viscosity: 0.5,
             curvature: true,
+            cohesion: 0.0,
+            stretching_smoothing: 4.0,
         }
     }
 }
@@ -101,7 +120,7 @@ pub struct Column {
     pub xi: Vec<Real>,
     /// Speed along the bed (m/s), positive downhill.
     pub u: Vec<Real>,
-    /// Mass per metre of width (kg/m).
+    /// Mass (kg) over the channel's width: per metre of width with the default width of 1 m.
     pub m: Vec<Real>,
     /// Smoothing length (m).
     pub ell: Vec<Real>,
@@ -137,6 +156,10 @@ pub struct DepthAveraged {
     bed: Bed,
     friction: BasalFriction,
     params: Params,
+    /// The channel's width W(ξ).
+    width: Width,
+    /// The earth-pressure coefficient k.
+    earth: EarthPressure,
     column: Column,
     /// Largest smoothing length (m).
     ell_max: Real,
@@ -175,6 +198,8 @@ impl DepthAveraged {
             bed,
             friction,
             params,
+            width: Width::default(),
+            earth: EarthPressure::Constant(params.earth_pressure),
             column,
             ell_max: params.max_smoothing_ratio * params.h_factor * spacing,
             time: 0.0,
@@ -187,6 +212,45 @@ impl DepthAveraged {
             model.update_density(&order);
         }
         model
+    }
+
+    /// The model in a channel of `width`: each particle's mass becomes its depth's over the
+    /// width there, ρ h W(ξ) Δξ. The default is 1 m, every mass per metre of width.
+    pub fn with_width(mut self, width: Width) -> Self {
+        if width == Width::default() {
+            return self;
+        }
+        for k in 0..self.column.len() {
+            self.column.m[k] *= width.at(self.column.xi[k]).0;
+        }
+        let constant = width.is_constant();
+        self.width = width;
+        // σ = λ/W and ℓ = η m/λ do not change when every mass is scaled alike.
+        if constant {
+            return self;
+        }
+        for _ in 0..4 {
+            let order = self.order();
+            self.update_density(&order);
+        }
+        self
+    }
+
+    /// The model with the earth-pressure coefficient `earth` in place of the constant
+    /// `Params::earth_pressure`.
+    pub fn with_earth_pressure(mut self, earth: EarthPressure) -> Self {
+        self.earth = earth;
+        self
+    }
+
+    /// The channel's width.
+    pub fn width(&self) -> &Width {
+        &self.width
+    }
+
+    /// The earth-pressure coefficient.
+    pub fn earth_pressure(&self) -> EarthPressure {
+        self.earth
     }
 
     /// Sets every particle's speed to `u(ξ)` (m/s).
@@ -216,24 +280,26 @@ impl DepthAveraged {
         self.steps
     }
 
-    /// Mass in the domain (kg/m).
+    /// Mass in the domain (kg over the width; kg/m at the default width).
     pub fn mass(&self) -> Real {
         self.column.m.iter().sum()
     }
 
-    /// Mass that left over either end of the bed (kg/m).
+    /// Mass that left over either end of the bed (kg over the width; kg/m at the default
+    /// width).
     pub fn outflow_mass(&self) -> Real {
         self.outflow_mass
     }
 
     /// The flow depth at arc length `xi` (m): the kernel sum of the particles' volumes, each
-    /// with its own smoothing length.
+    /// with its own smoothing length, over the width there.
     pub fn depth_at(&self, xi: Real) -> Real {
         let c = &self.column;
         (0..c.len())
             .map(|j| c.m[j] * kernel(xi - c.xi[j], c.ell[j]))
             .sum::<Real>()
             / self.params.density
+            / self.width.at(xi).0
     }
 
     /// Particle indices in arc-length order (ties by index).
@@ -262,7 +328,8 @@ impl DepthAveraged {
         lo..hi
     }
 
-    /// σᵢ with the current ℓᵢ, then ℓᵢ = η mᵢ/σᵢ (bounded by `ell_max`) for the next sum.
+    /// The line density λᵢ = Σⱼ mⱼ W(ξᵢ − ξⱼ, ℓᵢ) (kg per metre of bed) with the current ℓᵢ,
+    /// σᵢ = λᵢ/W(ξᵢ), then ℓᵢ = η mᵢ/λᵢ (bounded by `ell_max`) for the next sum.
     fn update_density(&mut self, order: &[usize]) {
         let c = &self.column;
         let eta = self.params.h_factor;
@@ -270,14 +337,15 @@ impl DepthAveraged {
             .into_par_iter()
             .map(|k| {
                 let i = order[k];
-                let sigma: Real = self
+                let lambda: Real = self
                     .window(order, k, c.ell[i])
                     .map(|w| {
                         let j = order[w];
                         c.m[j] * kernel(c.xi[i] - c.xi[j], c.ell[i])
                     })
                     .sum();
-                (sigma, (eta * c.m[i] / sigma).min(self.ell_max))
+                let sigma = lambda / self.width.at(c.xi[i]).0;
+                (sigma, (eta * c.m[i] / lambda).min(self.ell_max))
             })
             .collect();
         for (k, (sigma, ell)) in new.into_iter().enumerate() {
@@ -295,12 +363,20 @@ impl DepthAveraged {
         self.update_density(&order);
         let c = &self.column;
         let n = c.len();
-        // Per particle: inclination, its rate, pressure P (N/m) and wave speed c (m/s).
+        let width: Vec<(Real, Real)> = c.xi.iter().map(|&x| self.width.at(x)).collect();
+        let lambda: Vec<Real> = (0..n).map(|i| c.sigma[i] * width[i].0).collect();
+        let stretching = if self.earth.depends_on_stretching() {
+            self.stretching(&order, &lambda)
+        } else {
+            vec![0.0; n]
+        };
+        // Per particle: inclination, its rate, the pressure force across the section
+        // F = ½ k g cos θ σ² W/ρ (N) and the wave speed c = √(k g cos θ h) (m/s).
         let local: Vec<(Real, Real, Real, Real)> = (0..n)
             .map(|i| {
                 let (theta, dtheta) = self.bed.angle(c.xi[i]);
-                let gn = p.earth_pressure * g * theta.cos();
-                let pressure = 0.5 * gn * c.sigma[i] * c.sigma[i] / p.density;
+                let gn = self.earth.coefficient(stretching[i]) * g * theta.cos();
+                let pressure = 0.5 * gn * c.sigma[i] * c.sigma[i] / p.density * width[i].0;
                 (
                     theta,
                     dtheta,
@@ -329,14 +405,19 @@ impl DepthAveraged {
                         continue;
                     }
                     let (pj, cj) = (local[j].2, local[j].3);
-                    let mut term = pi / (c.sigma[i] * c.sigma[i]) + pj / (c.sigma[j] * c.sigma[j]);
+                    let mut term = pi / (lambda[i] * lambda[i]) + pj / (lambda[j] * lambda[j]);
                     let approach = (c.u[i] - c.u[j]) * r;
                     if approach < 0.0 {
                         let mu = ell * approach / (r * r + 0.01 * ell * ell);
-                        let sigma = 0.5 * (c.sigma[i] + c.sigma[j]);
-                        term += -p.artificial_viscosity * 0.5 * (ci + cj) * mu / sigma;
+                        let line = 0.5 * (lambda[i] + lambda[j]);
+                        term += -p.artificial_viscosity * 0.5 * (ci + cj) * mu / line;
                     }
                     a -= c.m[j] * term * grad;
+                }
+                // The banks' reaction ½ k ρ g cos θ h² ∂W/∂ξ per λ (channel module).
+                let rate = width[i].1;
+                if rate != 0.0 {
+                    a += pi * rate / (width[i].0 * lambda[i]);
                 }
                 a
             })
@@ -374,7 +455,9 @@ impl DepthAveraged {
                 lift_off += 1;
             }
             let g_n = g * theta.cos();
-            let slowed = |mu: Real| u.signum() * (u.abs() - dt * mu * normal).max(0.0);
+            let cohesion = p.cohesion / self.column.sigma[i];
+            let slowed =
+                |mu: Real| u.signum() * (u.abs() - dt * mu * normal - dt * cohesion).max(0.0);
             let mut next =
                 slowed(constant.unwrap_or_else(|| self.friction.dry_coefficient(h, u, g_n)));
             if constant.is_none() {
@@ -392,6 +475,33 @@ impl DepthAveraged {
         self.time += dt;
         self.steps += 1;
         DepthAveragedStep { dt, lift_off }
+    }
+
+    /// The rate of stretching along the bed at each particle, ∂u/∂ξ (1/s), by the SPH sum
+    /// Σⱼ (mⱼ/λⱼ)(uⱼ − uᵢ) ∂W(ξᵢ − ξⱼ, s ℓᵢ)/∂ξᵢ with the smoothing `stretching_smoothing` s,
+    /// indexed by particle.
+    fn stretching(&self, order: &[usize], lambda: &[Real]) -> Vec<Real> {
+        let c = &self.column;
+        let by_order: Vec<Real> = (0..order.len())
+            .into_par_iter()
+            .map(|k| {
+                let i = order[k];
+                let ell = self.params.stretching_smoothing * c.ell[i];
+                self.window(order, k, ell)
+                    .map(|w| {
+                        let j = order[w];
+                        c.m[j] / lambda[j]
+                            * (c.u[j] - c.u[i])
+                            * kernel_gradient(c.xi[i] - c.xi[j], ell)
+                    })
+                    .sum()
+            })
+            .collect();
+        let mut out = vec![0.0; order.len()];
+        for (k, v) in by_order.into_iter().enumerate() {
+            out[order[k]] = v;
+        }
+        out
     }
 
     /// Removes the particles beyond either end of the bed, adding their mass to the outflow.

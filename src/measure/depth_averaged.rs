@@ -10,7 +10,8 @@ use crate::measure::envelope::Envelopes;
 /// The flow at one point of the bed.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PointFlow {
-    /// Flow depth normal to the bed, the kernel sum Σ mⱼ W(ξ − ξⱼ, ℓⱼ)/ρ (m).
+    /// Flow depth normal to the bed, the kernel sum Σ mⱼ W(ξ − ξⱼ, ℓⱼ)/(ρ W(ξ)) over the
+    /// channel's width W(ξ) (m).
     pub depth: Real,
     /// Depth-averaged speed along the bed, Σ mⱼ uⱼ W / Σ mⱼ W (m/s); 0 where no mass is.
     pub speed: Real,
@@ -34,8 +35,9 @@ pub fn flow_at(model: &DepthAveraged, xi: &[Real], density: Real) -> Vec<PointFl
     }
     mass.iter()
         .zip(&momentum)
-        .map(|(&m, &p)| PointFlow {
-            depth: m / density,
+        .zip(xi)
+        .map(|((&m, &p), &x)| PointFlow {
+            depth: m / density / model.width().at(x).0,
             speed: if m > 0.0 { p / m } else { 0.0 },
         })
         .collect()
@@ -50,9 +52,9 @@ pub struct DepthAveragedRecord {
     pub steps: u64,
     /// Particles in the domain.
     pub particles: usize,
-    /// Mass in the domain (kg/m).
+    /// Mass in the domain (kg/m; kg over the channel's width when one is set).
     pub mass: Real,
-    /// Mass that left over an end of the profile (kg/m).
+    /// Mass that left over an end of the profile (kg/m; kg over the width when one is set).
     pub outflow: Real,
     /// Front chainage (m): the largest s of a particle whose own depth σ/ρ is at least the
     /// front depth; NaN when none is.
@@ -61,9 +63,10 @@ pub struct DepthAveragedRecord {
     pub max_depth: Real,
     /// Largest particle speed |u| among the particles at least the front depth deep (m/s).
     pub max_speed: Real,
-    /// Kinetic energy Σ ½ m u² (J/m).
+    /// Kinetic energy Σ ½ m u² (J/m; J over the width when one is set).
     pub kinetic_energy: Real,
-    /// Potential energy of the bed points Σ m g z_bed(ξ) (J/m).
+    /// Potential energy of the bed points Σ m g z_bed(ξ) (J/m; J over the width when one is
+    /// set).
     pub potential_energy: Real,
 }
 

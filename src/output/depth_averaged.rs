@@ -43,16 +43,16 @@ pub fn timeseries_columns(front_depth: Real) -> Vec<(String, String)> {
         ("max_depth_m", "largest particle depth sigma/rho (m)".into()),
         (
             "kinetic_energy_J_per_m",
-            "kinetic energy sum of m u^2/2 (J per m of width)".into(),
+            "kinetic energy sum of m u^2/2 (J per m of width; over the channel's width when depth_averaged.width sets one: J)".into(),
         ),
         (
             "potential_energy_J_per_m",
-            "potential energy sum of m g z_bed(xi) at each particle's bed point (J per m of width)".into(),
+            "potential energy sum of m g z_bed(xi) at each particle's bed point (J per m of width; over the channel's width when depth_averaged.width sets one: J)".into(),
         ),
-        ("mass_kg_per_m", "mass on the bed (kg per m of width)".into()),
+        ("mass_kg_per_m", "mass on the bed (kg per m of width; over the channel's width when depth_averaged.width sets one: kg)".into()),
         (
             "outflow_mass_kg_per_m",
-            "mass that left over an end of the profile (kg per m of width)".into(),
+            "mass that left over an end of the profile (kg per m of width; over the channel's width when depth_averaged.width sets one: kg)".into(),
         ),
     ]
     .into_iter()
@@ -137,8 +137,8 @@ pub fn write_column(path: &Path, model: &DepthAveraged, density: Real) -> Result
         "# s_m: chainage of the particle's bed point (m)",
         "# z_m: ground elevation there (m)",
         "# speed_m_s: speed along the bed, positive downhill (m/s)",
-        "# depth_m: the particle's depth sigma/rho normal to the bed (m)",
-        "# mass_kg_per_m: its mass (kg per m of width)",
+        "# depth_m: the particle's depth sigma/rho normal to the bed, sigma its mass per area of bed (m)",
+        "# mass_kg_per_m: its mass (kg per m of width; over the channel's width when depth_averaged.width sets one: kg)",
         "# smoothing_m: its smoothing length (m)",
         "xi_m,s_m,z_m,speed_m_s,depth_m,mass_kg_per_m,smoothing_m",
     ] {

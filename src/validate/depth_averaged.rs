@@ -3,7 +3,7 @@
 //! layer on a uniform slope. Each is a function the tests call too.
 
 use super::{Check, ValidateError, Validator};
-use crate::depth_averaged::{BasalFriction, Bed, DepthAveraged, Params};
+use crate::depth_averaged::{BasalFriction, Bed, DepthAveraged, EarthPressure, Params};
 use crate::math::Real;
 use crate::output::plot::{Chart, Series};
 use crate::terrain::profile::Profile;
@@ -122,26 +122,42 @@ pub fn dam_break(dx: Real) -> DamBreak {
 /// L'' = (3/2) k g cos θ V/L², V = (4/3) h_m L, h_m = 3V/(4L). On 35° with δ = 25°, 10 m long,
 /// 1 m high, launched at 10 m/s, after 2 s at spacing `dx`: the RMS depth error over the cap
 /// (over its height), L (m), and the solution's premise, u₀ − L' (m/s): the rear, at
-/// u₀ + a t − L', still moves downhill where it is positive. The ODE is solved by RK4 at 10 μs.
+/// u₀ + a t − L', still moves downhill where it is positive. The ODE is solved by RK4 at 10 μs;
+/// k = 1.
 pub fn parabolic_cap(dx: Real) -> (Real, Real, Real) {
+    parabolic_cap_with(dx, EarthPressure::Constant(1.0), 1.0, 0.0, 2.0)
+}
+
+/// The parabolic cap of [`parabolic_cap`] with the earth pressure `earth`, against the
+/// similarity solution of the constant `k`: launched with the half-length growing at `dl0`
+/// (m/s; u = u₀ + dl0 (ξ − ξ_c)/L, negative: compressed) and run for `t_end` (s). While the
+/// cap stretches (L' ≥ 0) Savage and Hutter's k is the active one everywhere, while it is
+/// compressed the passive one.
+pub fn parabolic_cap_with(
+    dx: Real,
+    earth: EarthPressure,
+    k: Real,
+    dl0: Real,
+    t_end: Real,
+) -> (Real, Real, Real) {
     let (theta_deg, delta_deg, h0, l0, u0): (Real, Real, Real, Real, Real) =
         (35.0, 25.0, 1.0, 5.0, 10.0);
     let (theta, delta) = (theta_deg.to_radians(), delta_deg.to_radians());
-    let (centre0, t_end) = (30.0, 2.0);
+    let centre0 = 30.0;
     let area = 4.0 / 3.0 * h0 * l0;
-    let params = Params::default();
     let mut model = DepthAveraged::new(
         incline(theta_deg, 200.0),
         BasalFriction::Coulomb { angle: delta_deg },
-        params,
+        Params::default(),
         (centre0 - l0, centre0 + l0),
         dx,
         |x| h0 * (1.0 - ((x - centre0) / l0).powi(2)),
-    );
-    model.set_speed(|_| u0);
+    )
+    .with_earth_pressure(earth);
+    model.set_speed(|x| u0 + dl0 * (x - centre0) / l0);
     run_to(&mut model, t_end);
-    let accel = |l: Real| 1.5 * params.earth_pressure * G * theta.cos() * area / (l * l);
-    let (mut l, mut dl, dt) = (l0, 0.0, 1e-5);
+    let accel = |l: Real| 1.5 * k * G * theta.cos() * area / (l * l);
+    let (mut l, mut dl, dt) = (l0, dl0, 1e-5);
     for _ in 0..(t_end / dt).round() as usize {
         let (k1l, k1v) = (dl, accel(l));
         let (k2l, k2v) = (dl + 0.5 * dt * k1v, accel(l + 0.5 * dt * k1l));

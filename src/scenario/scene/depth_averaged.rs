@@ -9,9 +9,9 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::{DemProfile, ReleaseDerived, Source, TerrainCut};
-use crate::depth_averaged::{BasalFriction, Bed, DepthAveraged};
+use crate::depth_averaged::{BasalFriction, Bed, DepthAveraged, EarthPressure, Width};
 use crate::math::Real;
-use crate::scenario::schema::{Runs, Scenario};
+use crate::scenario::schema::{Runs, Scenario, WidthKey};
 use crate::scenario::{Input, Override, ScenarioError};
 use crate::terrain::map::MapPath;
 use crate::terrain::profile::Profile;
@@ -43,6 +43,12 @@ pub struct DepthAveragedDerived {
     pub smoothing_length_m: Real,
     /// The basal friction as the model uses it.
     pub friction: String,
+    /// The earth-pressure coefficient k, when it is Savage and Hutter's active/passive pair.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub earth_pressure: Option<String>,
+    /// The channel's width, when `depth_averaged.width` sets one (masses are then over it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub channel_width: Option<String>,
     /// Depth below which a particle is not the front and a bin or station counts as empty
     /// (m): `depth_averaged.front_depth`.
     #[serde(deserialize_with = "crate::math::real_from_json")]
@@ -202,7 +208,44 @@ impl DepthAveragedScene {
         };
         let n_total = ((to - from) / dx).round().max(1.0);
         let spacing = (to - from) / n_total;
-        let model = DepthAveraged::new(bed, friction, params, (from, to), dx, depth);
+        let earth = match config.internal_friction_angle {
+            None => EarthPressure::Constant(config.earth_pressure),
+            Some(phi) => EarthPressure::savage_hutter(phi, friction.bed_angle())
+                .map_err(|m| src.invalid(format!("depth_averaged.internal_friction_angle: {m}")))?,
+        };
+        let width = match &config.width {
+            None => Width::default(),
+            Some(WidthKey::Constant(w)) => Width::Constant(*w),
+            Some(WidthKey::Profile(points)) => Width::Profile {
+                xi: points.iter().map(|p| bed.xi_at_s(p[0])).collect(),
+                width: points.iter().map(|p| p[1]).collect(),
+            },
+        };
+        width
+            .check()
+            .map_err(|m| src.invalid(format!("depth_averaged.width: {m}")))?;
+        let channel_width = config.width.as_ref().map(|w| match w {
+            WidthKey::Constant(w) => format!("{w} m everywhere; masses are over the width (kg)"),
+            WidthKey::Profile(p) => format!(
+                "{} points from s = {} m to s = {} m, {} to {} m wide, linear along the bed between them; masses are over the width (kg)",
+                p.len(),
+                p[0][0],
+                p[p.len() - 1][0],
+                p.iter().map(|q| q[1]).fold(Real::INFINITY, Real::min),
+                p.iter().map(|q| q[1]).fold(0.0, Real::max)
+            ),
+        });
+        let earth_pressure = match earth {
+            EarthPressure::SavageHutter { active, passive } => Some(format!(
+                "Savage and Hutter, phi = {} deg on delta = {:.3} deg: k_act = {active:.4} where the flow stretches, k_pass = {passive:.4} where it is compressed",
+                config.internal_friction_angle.unwrap_or(Real::NAN),
+                friction.bed_angle()
+            )),
+            EarthPressure::Constant(_) => None,
+        };
+        let model = DepthAveraged::new(bed, friction, params, (from, to), dx, depth)
+            .with_width(width)
+            .with_earth_pressure(earth);
         let release_top = scenario
             .releases
             .iter()
@@ -215,6 +258,8 @@ impl DepthAveragedScene {
             particles: model.column().len(),
             smoothing_length_m: config.h_factor * spacing,
             friction: describe(&friction),
+            earth_pressure,
+            channel_width,
             front_depth_m: front_depth,
             bed_segments: profile.segments(),
             bed_length_m: model.bed().length(),

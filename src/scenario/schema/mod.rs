@@ -15,7 +15,7 @@ mod check;
 mod model;
 
 pub use check::HAND_OVER_STATION;
-pub use model::{DepthAveragedConfig, Model, Runs};
+pub use model::{DepthAveragedConfig, Model, Runs, WidthKey};
 
 /// A whole scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

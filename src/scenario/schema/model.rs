@@ -68,6 +68,32 @@ pub struct DepthAveragedConfig {
     /// Default 1, the isotropic (hydrostatic) value AvaFrame's com1DFA uses.
     #[serde(default = "one")]
     pub earth_pressure: Real,
+    /// Internal friction angle φ of the material (degrees). Unset by default, when k is
+    /// `earth_pressure`. Set, k is Savage & Hutter's active coefficient where the flow
+    /// stretches along the bed and the passive one where it is compressed, from φ and the
+    /// bed's friction angle δ (Coulomb's δ, Voellmy's arctan μ, Pouliquen's δ₁), which must
+    /// not exceed φ; `earth_pressure` must then be left out. docs/model.md has the formula.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub internal_friction_angle: Option<Real>,
+    /// With `internal_friction_angle`: the smoothing length of the stretching ∂u/∂ξ whose
+    /// sign chooses the active or the passive k, over each particle's own (–). Default 4; at 1
+    /// the sign follows the particles' noise (docs/model.md).
+    #[serde(default = "default_stretching_smoothing")]
+    pub stretching_smoothing: Real,
+    /// Basal cohesion c (Pa): a shear stress the bed resists whatever the normal stress, added
+    /// to the friction's; it stops a layer thinner than c/(ρ g (sin θ − cos θ tan δ)) on a
+    /// slope steeper than δ. Default 0.
+    #[serde(default)]
+    pub cohesion: Real,
+    /// The channel's width (m): a number, the same everywhere, or a list of
+    /// `[chainage s (m), width (m)]` points in ascending s, linear along the bed between them
+    /// and the end values beyond. Default 1 m: every mass is then per metre of width, as in
+    /// the slice. With a width, each particle carries the mass over the whole width and the
+    /// mass figures of the run (its release, mass balance and `mass_kg_per_m` columns) are in
+    /// kg over the width; the depth, speed, discharge per metre of width and pressure are as
+    /// before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<WidthKey>,
     /// Smoothing length over particle spacing, η = ℓ/(m/σ) (–). Default 1.5 (the kernel's
     /// support 2ℓ spans six particles).
     #[serde(default = "default_h_factor")]
@@ -104,6 +130,52 @@ pub struct DepthAveragedConfig {
     pub front_depth: Option<Real>,
 }
 
+/// `depth_averaged.width` as written: one number or a list of `[s, W]` points.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum WidthKey {
+    /// The same width everywhere (m).
+    Constant(Real),
+    /// `[chainage s (m), width (m)]` points in ascending s.
+    Profile(Vec<[Real; 2]>),
+}
+
+impl<'de> Deserialize<'de> for WidthKey {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visit;
+        const EXPECTED: &str = "a width in m, or a list of [chainage s (m), width (m)] points such as [[0.0, 30.0], [2000.0, 50.0]]";
+        impl<'de> serde::de::Visitor<'de> for Visit {
+            type Value = WidthKey;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(EXPECTED)
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<WidthKey, E> {
+                Ok(WidthKey::Constant(v as Real))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<WidthKey, E> {
+                Ok(WidthKey::Constant(v as Real))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<WidthKey, E> {
+                Ok(WidthKey::Constant(v as Real))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<WidthKey, A::Error> {
+                let mut points = Vec::new();
+                while let Some(p) = seq.next_element::<[Real; 2]>()? {
+                    points.push(p);
+                }
+                Ok(WidthKey::Profile(points))
+            }
+        }
+        d.deserialize_any(Visit)
+    }
+}
+
+fn default_stretching_smoothing() -> Real {
+    4.0
+}
 fn one() -> Real {
     1.0
 }
@@ -138,6 +210,8 @@ impl DepthAveragedConfig {
             courant: self.courant,
             artificial_viscosity: self.artificial_viscosity,
             curvature: self.curvature,
+            cohesion: self.cohesion,
+            stretching_smoothing: self.stretching_smoothing,
         }
     }
 
@@ -147,6 +221,7 @@ impl DepthAveragedConfig {
         for (name, v) in [
             ("dx", self.dx),
             ("earth_pressure", self.earth_pressure),
+            ("stretching_smoothing", self.stretching_smoothing),
             ("h_factor", self.h_factor),
             ("gravity", self.gravity),
             ("curvature_length", self.curvature_length.unwrap_or(1.0)),
@@ -154,6 +229,60 @@ impl DepthAveragedConfig {
         ] {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(format!("{key}.{name} must be a positive number, got {v}"));
+            }
+        }
+        if !(self.cohesion >= 0.0 && self.cohesion.is_finite()) {
+            return Err(format!(
+                "{key}.cohesion must be a number ≥ 0 Pa, got {}",
+                self.cohesion
+            ));
+        }
+        if let Some(phi) = self.internal_friction_angle {
+            if !(phi > 0.0 && phi < 90.0) {
+                return Err(format!(
+                    "{key}.internal_friction_angle must be in (0, 90) degrees, got {phi}"
+                ));
+            }
+            if self.earth_pressure != 1.0 {
+                return Err(format!(
+                    "{key}: set either earth_pressure (a constant k, here {}) or internal_friction_angle (Savage and Hutter's active/passive k), not both",
+                    self.earth_pressure
+                ));
+            }
+        }
+        match &self.width {
+            None => {}
+            Some(WidthKey::Constant(w)) if !(*w > 0.0 && w.is_finite()) => {
+                return Err(format!(
+                    "{key}.width must be a positive number of m, got {w}"
+                ));
+            }
+            Some(WidthKey::Constant(_)) => {}
+            Some(WidthKey::Profile(points)) => {
+                if points.len() < 2 {
+                    return Err(format!(
+                        "{key}.width: a list needs at least two [s, width] points, got {}",
+                        points.len()
+                    ));
+                }
+                for (k, [s, w]) in points.iter().enumerate() {
+                    if !s.is_finite()
+                        || (k > 0
+                            && s.partial_cmp(&points[k - 1][0])
+                                != Some(std::cmp::Ordering::Greater))
+                    {
+                        return Err(format!(
+                            "{key}.width[{}]: s = {s} m must be finite and beyond the point before it",
+                            k + 1
+                        ));
+                    }
+                    if !(*w > 0.0 && w.is_finite()) {
+                        return Err(format!(
+                            "{key}.width[{}]: width {w} m must be a positive number",
+                            k + 1
+                        ));
+                    }
+                }
             }
         }
         if !(self.max_smoothing_ratio >= 1.0 && self.max_smoothing_ratio.is_finite()) {
