@@ -327,6 +327,9 @@ fn run_one(
     if let Some(f) = outcome.failure {
         return Err(err(format!("the run stopped: {f}")));
     }
+    if let Some(e) = &outcome.summary.error {
+        return Err(err(format!("the run stopped: {e}")));
+    }
     Ok(outcome.summary)
 }
 

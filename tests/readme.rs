@@ -114,6 +114,10 @@ fn every_key() -> Vec<String> {
             "friction = { kind = \"coulomb\", angle = 10.0 }",
             "friction = { kind = \"pouliquen\", delta1 = 21.0, delta2 = 33.0, beta = 0.136, length = 0.001 }",
         ),
+        include_str!("scenes/every_output_depth_averaged.toml").replace(
+            "dx = 0.01",
+            "dx = 0.01\ninternal_friction_angle = 30.0\nwidth = [[0.0, 1.0], [0.3, 2.0]]",
+        ),
     ]
 }
 

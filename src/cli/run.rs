@@ -455,6 +455,12 @@ impl Part {
                 out_dir.display(),
                 out_dir.display()
             ))),
+            // A stop of the run's own, not the solver's: the dilation guard.
+            (None, Status::Failed) => Err(CliError::Stopped(anyhow!(
+                "the run stopped: {}\n  everything written until then is kept in {}",
+                outcome.summary.stop_reason,
+                out_dir.display()
+            ))),
             (None, _) => Ok(()),
         }
     }
@@ -680,6 +686,19 @@ fn say_end(s: &Summary, out_dir: &Path) {
         eprintln!(
             "  viscous_step = cap_viscosity: apparent viscosity lowered in {} particle-steps, to {:.3} Pa·s (at ρ₀) in the last step",
             s.guards.viscosity_capped_particle_steps, zeta
+        );
+    }
+    if let Some(d) = &s.guards.dilation {
+        eprintln!(
+            "  warning: the material dilated: at t = {} s {:.1} % of its interior's mass, between s = {:.3} and {:.3} m, had a fill below guards.min_fill = {} (median fill {:.3}); the most was {:.1} % at t = {} s. numerics.tension = true keeps a granular layer dense; guards.dilation = \"stop\" stops such a run",
+            d.first_time_s,
+            100.0 * d.first_fraction,
+            d.first_from_s_m,
+            d.first_to_s_m,
+            d.min_fill,
+            d.first_median_fill,
+            100.0 * d.largest_fraction,
+            d.largest_time_s
         );
     }
     if let Some(c) = &s.terrain_cut {

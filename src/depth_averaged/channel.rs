@@ -192,7 +192,9 @@ mod tests {
             panic!("δ = φ has coefficients");
         };
         let both = (1.0 + s * s) / (1.0 - s * s);
-        assert!((active - both).abs() < 1e-9 && (passive - both).abs() < 1e-9);
+        // The root's argument is zero to a rounding of ~1e-16, whose square root moves k by
+        // up to 2 · 1e-8/cos²φ.
+        assert!((active - both).abs() < 1e-7 && (passive - both).abs() < 1e-7);
         assert!(EarthPressure::savage_hutter(30.0, 31.0).is_err());
         let k = EarthPressure::savage_hutter(35.0, 25.0).unwrap();
         assert!(k.coefficient(0.0) < 1.0 && k.coefficient(-1e-9) > 1.0);

@@ -44,6 +44,16 @@ pub struct FlowRecord {
     pub injected_mass: Real,
     /// Wall-guard corrections so far.
     pub wall_guard: u64,
+    /// Mass-weighted median fill of the material's interior (–; the `fill` module): 1 in the
+    /// packing of the release; NaN where no particle has a full support, or not measured.
+    /// Filled in by the run, which knows the guard's `guards.min_fill`.
+    pub interior_fill: Real,
+    /// Share of the interior's mass whose fill is below `guards.min_fill` (–).
+    pub dilated_fraction: Real,
+    /// Chainage range of the dilated interior (m); NaN when none is.
+    pub dilated_from_s: Real,
+    /// See `dilated_from_s` (m).
+    pub dilated_to_s: Real,
 }
 
 impl FlowRecord {
@@ -88,7 +98,19 @@ impl FlowRecord {
             escaped_mass: c.escaped_mass,
             injected_mass: c.injected_mass,
             wall_guard: c.wall_guard,
+            interior_fill: Real::NAN,
+            dilated_fraction: 0.0,
+            dilated_from_s: Real::NAN,
+            dilated_to_s: Real::NAN,
         }
+    }
+
+    /// The record with the fill `f` of its instant.
+    pub fn with_fill(mut self, f: &crate::measure::fill::Fill) -> Self {
+        self.interior_fill = f.median;
+        self.dilated_fraction = f.dilated_fraction;
+        (self.dilated_from_s, self.dilated_to_s) = f.dilated_s;
+        self
     }
 
     /// Total mechanical energy KE + PE + elastic (J/m).

@@ -19,6 +19,7 @@ pub mod cut;
 pub mod dead_zone;
 pub mod depth_averaged;
 pub mod envelope;
+pub mod fill;
 pub mod flow;
 pub mod impact;
 pub mod runout;

@@ -391,6 +391,36 @@ pub struct Guards {
     /// ζ_step at ρ₀ in the last step (Pa·s); null unless `numerics.viscous_step =
     /// "cap_viscosity"`.
     pub viscosity_cap_last_pa_s: Option<Real>,
+    /// When the dilation guard (`guards.dilation`, `min_fill`, `max_dilated_fraction`) first
+    /// found more of the interior dilated than it admits, and the worst it saw; absent when it
+    /// never did or was off.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dilation: Option<Dilation>,
+}
+
+/// What the dilation guard found (`guards.dilation`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Dilation {
+    /// `guards.min_fill` (–).
+    pub min_fill: Real,
+    /// `guards.max_dilated_fraction` (–).
+    pub max_dilated_fraction: Real,
+    /// The first output time at which more of the interior's mass than admitted was below
+    /// `min_fill` (s).
+    pub first_time_s: Real,
+    /// That time's dilated share of the interior's mass (–).
+    pub first_fraction: Real,
+    /// That time's chainage range of the dilated interior (m).
+    pub first_from_s_m: Real,
+    /// See `first_from_s_m` (m).
+    pub first_to_s_m: Real,
+    /// That time's median interior fill (–).
+    pub first_median_fill: Real,
+    /// The largest dilated share over the run (–) and when (s).
+    pub largest_fraction: Real,
+    /// See `largest_fraction` (s).
+    pub largest_time_s: Real,
 }
 
 /// Machine-dependent figures.
@@ -561,6 +591,7 @@ pub(crate) mod tests {
                 escaped: 3,
                 viscosity_capped_particle_steps: 0,
                 viscosity_cap_last_pa_s: None,
+                dilation: None,
             },
             structures: vec![
                 load("weir", Some(assessment)),

@@ -51,6 +51,22 @@ pub const COLUMNS: &[(&str, &str)] = &[
         "wall_guard_count",
         "times so far the wall guard put a particle back in front of a wall",
     ),
+    (
+        "interior_fill",
+        "mass-weighted median fill of the material's interior, the kernel sum of the rest volumes m/rho0 at the particles no wall touches and whose support is full (1 in the packing of the release); NaN where no particle has a full support or guards.dilation = \"off\"",
+    ),
+    (
+        "dilated_fraction",
+        "share of the interior's mass with a fill below guards.min_fill",
+    ),
+    (
+        "dilated_from_s_m",
+        "smallest chainage of a dilated interior particle (m); NaN when none is",
+    ),
+    (
+        "dilated_to_s_m",
+        "largest chainage of a dilated interior particle (m); NaN when none is",
+    ),
 ];
 
 /// Appends rows to `timeseries.csv`, flushing each row so that a run that stops keeps them.
@@ -79,7 +95,7 @@ impl TimeseriesWriter {
     /// Appends one row.
     pub fn append(&mut self, r: &FlowRecord) -> Result<(), OutputError> {
         let row = format!(
-            "{},{},{:e},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{:e},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             r.time,
             r.steps,
             r.dt,
@@ -94,7 +110,11 @@ impl TimeseriesWriter {
             r.outflow_mass,
             r.escaped_mass,
             r.injected_mass,
-            r.wall_guard
+            r.wall_guard,
+            r.interior_fill,
+            r.dilated_fraction,
+            r.dilated_from_s,
+            r.dilated_to_s,
         );
         self.write(&row)
     }

@@ -436,7 +436,7 @@ fn run_in_pool(
     };
     let interrupt = options.interrupt.as_deref();
     let (t_end, interval) = (scenario.end.time, scenario.output.interval);
-    let stop = Stop::new(&scenario.end);
+    let stop = Stop::new(&scenario.end, &scenario.guards);
     let mut failure = None;
     // A checkpoint within an interval goes on to the interval's end before anything is asked.
     let mut go_on = within_interval;

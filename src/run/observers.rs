@@ -14,6 +14,7 @@ use crate::output::velocity_profiles::VelocityProfilesWriter;
 use crate::output::{OutputError, Tables};
 use crate::scenario::Scenario;
 use crate::sph::Solver;
+use crate::sph::params::DilationGuard;
 
 /// A station and what remains to measure there.
 #[derive(Clone, Debug)]
@@ -52,6 +53,8 @@ pub(super) struct Observers {
     pub structures: StructureObservers,
     stations: Vec<StationPlan>,
     profiles: Option<VelocityProfilesWriter>,
+    /// `guards.min_fill`, or None with `guards.dilation = "off"`.
+    min_fill: Option<Real>,
 }
 
 impl Observers {
@@ -70,6 +73,8 @@ impl Observers {
             Some(VelocityProfilesWriter::create(tables)?)
         };
         let series = TimeseriesWriter::create(tables)?;
+        let min_fill =
+            (scenario.guards.dilation != DilationGuard::Off).then_some(scenario.guards.min_fill);
         let Some(state) = state else {
             return Ok(Self {
                 series,
@@ -89,6 +94,7 @@ impl Observers {
                 )?,
                 stations,
                 profiles,
+                min_fill,
             });
         };
         for (st, (next, sums)) in stations.iter_mut().zip(state.stations) {
@@ -102,6 +108,7 @@ impl Observers {
             structures: StructureObservers::new(solver, scenario, tables, state.structures)?,
             stations,
             profiles,
+            min_fill,
         })
     }
 
@@ -123,6 +130,9 @@ impl Observers {
     /// Measures the solver's state (reading it only) and appends the rows.
     pub fn observe(&mut self, solver: &Solver) -> Result<(), OutputError> {
         let mut r = FlowRecord::measure(solver);
+        if let Some(min_fill) = self.min_fill {
+            r = r.with_fill(&crate::measure::fill::of_solver(solver, min_fill));
+        }
         if let Some(prev) = self.records.last()
             && r.time > prev.time
             && r.front.is_finite()

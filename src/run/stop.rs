@@ -7,7 +7,8 @@ use crate::math::Real;
 use crate::measure::FlowRecord;
 use crate::output::summary::Status;
 use crate::scenario::schema::EndCondition;
-use crate::sph::{Solver, SolverError};
+use crate::sph::params::DilationGuard;
+use crate::sph::{GuardLimits, Solver, SolverError};
 
 /// Why a run stopped. Its text is `summary.json`'s `stop_reason`.
 #[derive(Clone, Debug, PartialEq)]
@@ -32,13 +33,25 @@ pub(super) enum StopReason {
     /// The run was asked to stop (its `RunOptions::interrupt` was set) and stopped after the
     /// step in progress, at `time` (s).
     Interrupted { time: Real },
+    /// The dilation guard (`guards.dilation = "stop"`): at `time` (s) the share `fraction` of
+    /// the interior's mass had a fill below `min_fill`, between chainages `from` and `to` (m),
+    /// the interior's median fill `median`; `max` is `guards.max_dilated_fraction`.
+    Dilated {
+        time: Real,
+        fraction: Real,
+        min_fill: Real,
+        max: Real,
+        from: Real,
+        to: Real,
+        median: Real,
+    },
 }
 
 impl StopReason {
     /// The status a run that stopped for this reason ends with.
     pub fn status(&self) -> Status {
         match self {
-            Self::Guard(_) => Status::Failed,
+            Self::Guard(_) | Self::Dilated { .. } => Status::Failed,
             Self::Interrupted { .. } => Status::Interrupted,
             Self::Emptied | Self::EndTime(_) | Self::Steady { .. } | Self::Rest { .. } => {
                 Status::Completed
@@ -74,6 +87,20 @@ impl fmt::Display for StopReason {
                 f,
                 "interrupted at t = {time:.4} s: asked to stop, it stopped after the step in progress"
             ),
+            Self::Dilated {
+                time,
+                fraction,
+                min_fill,
+                max,
+                from,
+                to,
+                median,
+            } => write!(
+                f,
+                "stopped by the dilation guard at t = {time} s: {:.1} % of the interior's mass, between s = {from:.4} m and s = {to:.4} m, has a fill below guards.min_fill = {min_fill} (the interior's median fill is {median:.3}), more than guards.max_dilated_fraction = {:.1} %: the material has opened up beyond a dense granular flow; numerics.tension = true keeps it dense",
+                100.0 * fraction,
+                100.0 * max
+            ),
         }
     }
 }
@@ -89,12 +116,18 @@ pub(super) struct Output<'a> {
 /// The stop conditions of a run.
 pub(super) struct Stop {
     end: EndCondition,
+    /// `guards.min_fill` and `guards.max_dilated_fraction` when `guards.dilation = "stop"`.
+    dilation: Option<(Real, Real)>,
 }
 
 impl Stop {
-    /// The conditions of the scenario's `[end]`.
-    pub fn new(end: &EndCondition) -> Self {
-        Self { end: end.clone() }
+    /// The conditions of the scenario's `[end]` and its dilation guard.
+    pub fn new(end: &EndCondition, guards: &GuardLimits) -> Self {
+        Self {
+            end: end.clone(),
+            dilation: (guards.dilation == DilationGuard::Stop)
+                .then_some((guards.min_fill, guards.max_dilated_fraction)),
+        }
     }
 
     /// Why the run stops now, if it does. `output` is `None` at the start, which is never a
@@ -113,6 +146,19 @@ impl Stop {
         if let Some(out) = output {
             if let Some(e) = out.failure {
                 return Some(StopReason::Guard(e.to_string()));
+            }
+            if let (Some((min_fill, max)), Some(r)) = (self.dilation, out.records.last())
+                && r.dilated_fraction > max
+            {
+                return Some(StopReason::Dilated {
+                    time: r.time,
+                    fraction: r.dilated_fraction,
+                    min_fill,
+                    max,
+                    from: r.dilated_from_s,
+                    to: r.dilated_to_s,
+                    median: r.interior_fill,
+                });
             }
             if let Some(last) = out.records.last() {
                 let reason = self

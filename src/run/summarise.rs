@@ -57,7 +57,11 @@ pub(super) fn summary(end: Ending) -> Summary {
         title: scenario.title.clone(),
         status: end.stop_reason.status(),
         stop_reason: end.stop_reason.to_string(),
-        error: end.failure.map(|e| e.to_string()),
+        // A guard's stop is an error: the solver's, or the run's own dilation guard.
+        error: end.failure.map(|e| e.to_string()).or_else(|| {
+            (end.stop_reason.status() == crate::output::summary::Status::Failed)
+                .then(|| end.stop_reason.to_string())
+        }),
         steps: solver.steps(),
         end_time_s: solver.time(),
         particles: particle_counts(solver),
@@ -77,6 +81,7 @@ pub(super) fn summary(end: Ending) -> Summary {
             viscosity_cap_last_pa_s: Some(solver.viscosity_cap_last())
                 .filter(|nu| nu.is_finite())
                 .map(|nu| nu * scenario.material.density),
+            dilation: dilation(&scenario.guards, &end.observers.records),
         },
         map: end.map.map(|m| map_points(&end, &runout, m)),
         derived: end.derived,
@@ -211,4 +216,34 @@ pub(super) fn run_info(wall_time: Real, threads: usize, tally: &super::Tally) ->
         peak_solver_bytes: peak.bytes,
         bytes_per_particle: peak.bytes as Real / peak.particles.max(1) as Real,
     }
+}
+
+/// What the dilation guard found in `records`, by the scenario's `guards`.
+fn dilation(
+    guards: &crate::sph::GuardLimits,
+    records: &[crate::measure::FlowRecord],
+) -> Option<crate::output::summary::Dilation> {
+    if guards.dilation == crate::sph::params::DilationGuard::Off {
+        return None;
+    }
+    let over = |r: &&crate::measure::FlowRecord| r.dilated_fraction > guards.max_dilated_fraction;
+    let first = records.iter().find(over)?;
+    let worst = records.iter().filter(over).fold(first, |w, r| {
+        if r.dilated_fraction > w.dilated_fraction {
+            r
+        } else {
+            w
+        }
+    });
+    Some(crate::output::summary::Dilation {
+        min_fill: guards.min_fill,
+        max_dilated_fraction: guards.max_dilated_fraction,
+        first_time_s: first.time,
+        first_fraction: first.dilated_fraction,
+        first_from_s_m: first.dilated_from_s,
+        first_to_s_m: first.dilated_to_s,
+        first_median_fill: first.interior_fill,
+        largest_fraction: worst.dilated_fraction,
+        largest_time_s: worst.time,
+    })
 }

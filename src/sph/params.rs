@@ -344,6 +344,36 @@ pub struct GuardLimits {
     /// at each). Default 1 000 000.
     #[serde(default = "default_max_output_times")]
     pub max_output_times: u64,
+    /// Lowest fill an interior particle may have before it counts as dilated (–): the kernel
+    /// sum of its neighbours' rest volumes, 1 in the packing of the release (the measure
+    /// module `fill` has the definition). A dense granular flow dilates by a few per cent
+    /// (solid fraction from about 0.6 at rest to about 0.5 at the end of the dense regime,
+    /// GDR MiDi 2004); below 0.8 the material has opened up beyond that. Default 0.8.
+    #[serde(default = "default_min_fill")]
+    pub min_fill: Real,
+    /// Largest share of the interior's mass that may be dilated at an output time before the
+    /// dilation guard acts (–). Default 0.25.
+    #[serde(default = "default_max_dilated_fraction")]
+    pub max_dilated_fraction: Real,
+    /// What the dilation guard does when more than `max_dilated_fraction` of the interior is
+    /// below `min_fill`: `"warn"` (the summary's `dilation` says when and where, and the run
+    /// goes on), `"stop"` (the run stops with that diagnosis, keeping what it wrote) or
+    /// `"off"`. Default `"warn"`.
+    #[serde(default)]
+    pub dilation: DilationGuard,
+}
+
+/// What the dilation guard does (`guards.dilation`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DilationGuard {
+    /// Say when and where in the summary; the run goes on. Default.
+    #[default]
+    Warn,
+    /// Stop the run with the diagnosis.
+    Stop,
+    /// Do not measure.
+    Off,
 }
 
 fn default_density_band() -> Real {
@@ -364,6 +394,12 @@ fn default_max_particles() -> u64 {
 fn default_max_output_times() -> u64 {
     1_000_000
 }
+fn default_min_fill() -> Real {
+    0.8
+}
+fn default_max_dilated_fraction() -> Real {
+    0.25
+}
 
 impl Default for GuardLimits {
     fn default() -> Self {
@@ -374,6 +410,9 @@ impl Default for GuardLimits {
             min_step_ratio: default_min_step_ratio(),
             max_particles: default_max_particles(),
             max_output_times: default_max_output_times(),
+            min_fill: default_min_fill(),
+            max_dilated_fraction: default_max_dilated_fraction(),
+            dilation: DilationGuard::default(),
         }
     }
 }
@@ -391,6 +430,18 @@ impl GuardLimits {
             return Err(format!(
                 "guards.max_escaped_fraction must be in [0, 1], got {}",
                 self.max_escaped_fraction
+            ));
+        }
+        if !(self.min_fill > 0.0 && self.min_fill <= 1.0) {
+            return Err(format!(
+                "guards.min_fill must be in (0, 1], got {}",
+                self.min_fill
+            ));
+        }
+        if !(0.0..1.0).contains(&self.max_dilated_fraction) {
+            return Err(format!(
+                "guards.max_dilated_fraction must be in [0, 1), got {}",
+                self.max_dilated_fraction
             ));
         }
         if !(self.min_step_ratio > 0.0 && self.min_step_ratio < 1.0) {
