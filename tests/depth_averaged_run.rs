@@ -166,6 +166,23 @@ fn a_run_in_a_channel_with_savage_hutter_pressure_and_cohesion_keeps_its_mass_ov
     );
 }
 
+/// Savage and Hutter's k on the slope onto a flat: the deposit comes to rest, because a
+/// particle keeps its active or passive state while its stretching is within the threshold;
+/// with a threshold of nothing it flips on the deposit's noise and is still moving at 200 s.
+#[test]
+fn a_savage_hutter_deposit_comes_to_rest_only_with_its_stretching_threshold() {
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let sh = SLOPE.replace("dx = 1.0", "dx = 1.0\ninternal_friction_angle = 30.0");
+    let s = run_in(a.path(), &sh, 2);
+    assert!(s.stop_reason.starts_with("at rest"), "{}", s.stop_reason);
+    let none = sh.replace(
+        "internal_friction_angle = 30.0",
+        "internal_friction_angle = 30.0\nstretching_threshold = 1e-9",
+    );
+    let s = run_in(b.path(), &none, 2);
+    assert!(s.stop_reason.starts_with("end time"), "{}", s.stop_reason);
+}
+
 #[test]
 fn talus_run_picks_the_model_the_scenario_configures() {
     let dir = tempfile::tempdir().unwrap();

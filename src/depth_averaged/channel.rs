@@ -141,15 +141,18 @@ impl EarthPressure {
         })
     }
 
-    /// k where the flow's rate of stretching along the bed is `stretching` = ∂u/∂ξ (1/s).
-    pub fn coefficient(&self, stretching: Real) -> Real {
+    /// k of a particle in the state `passive` (Savage and Hutter's; the constant otherwise).
+    pub fn coefficient(&self, passive: bool) -> Real {
         match *self {
             Self::Constant(k) => k,
-            Self::SavageHutter { active, passive } => {
-                if stretching >= 0.0 {
-                    active
+            Self::SavageHutter {
+                active,
+                passive: k_pass,
+            } => {
+                if passive {
+                    k_pass
                 } else {
-                    passive
+                    active
                 }
             }
         }
@@ -197,7 +200,7 @@ mod tests {
         assert!((active - both).abs() < 1e-7 && (passive - both).abs() < 1e-7);
         assert!(EarthPressure::savage_hutter(30.0, 31.0).is_err());
         let k = EarthPressure::savage_hutter(35.0, 25.0).unwrap();
-        assert!(k.coefficient(0.0) < 1.0 && k.coefficient(-1e-9) > 1.0);
+        assert!(k.coefficient(false) < 1.0 && k.coefficient(true) > 1.0);
     }
 
     #[test]

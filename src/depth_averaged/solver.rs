@@ -22,7 +22,7 @@
 //! ℓᵢⱼ = ½(ℓᵢ + ℓⱼ) and Πᵢⱼ Monaghan's artificial viscosity, so that, in a channel of constant
 //! width, momentum is exchanged in equal and opposite pairs. k is a constant or Savage &
 //! Hutter's active/passive pair, chosen per particle by the sign of the SPH stretching
-//! ∂u/∂ξ. The basal shear is applied after the explicit part, implicitly:
+//! ∂u/∂ξ beyond a threshold (a particle keeps its state within it). The basal shear is applied after the explicit part, implicitly:
 //! the velocity-squared part of Voellmy as u ← u/(1 + Δt (g/ξ)|u|/h), the dry part and the
 //! cohesion c as a deceleration μ σₙ/σ + c/σ that can stop a particle but never reverse it (a
 //! particle at rest stays at rest while the driving force is below the resistance), so that
@@ -74,6 +74,11 @@ pub struct Params {
     /// passive and its depth misses the similarity solution by 15 % RMS; at 4 by 0.6 %
     /// (docs/validation.md).
     pub stretching_smoothing: Real,
+    /// The stretching rate, in units of √(g cos θ/h), beyond which a particle turns active or
+    /// passive; between ±it a particle keeps its state (dimensionless). Default 0.05. Without
+    /// it a deposit at rest, whose stretching is noise about zero, flips between the two and
+    /// never comes to rest.
+    pub stretching_threshold: Real,
 }
 
 impl Default for Params {
@@ -89,6 +94,7 @@ impl Default for Params {
             curvature: true,
             cohesion: 0.0,
             stretching_smoothing: 4.0,
+            stretching_threshold: 0.05,
         }
     }
 }
@@ -126,6 +132,9 @@ pub struct Column {
     pub ell: Vec<Real>,
     /// Areal density σ = ρh at the last step (kg/m²).
     pub sigma: Vec<Real>,
+    /// Savage and Hutter's state of each particle: passive (compressed) or active; all active
+    /// at the start, and without Savage and Hutter's k.
+    pub passive: Vec<bool>,
 }
 
 impl Column {
@@ -192,6 +201,7 @@ impl DepthAveraged {
                 column.m.push(params.density * h * spacing);
                 column.ell.push(params.h_factor * spacing);
                 column.sigma.push(params.density * h);
+                column.passive.push(false);
             }
         }
         let mut model = Self {
@@ -365,17 +375,35 @@ impl DepthAveraged {
         let n = c.len();
         let width: Vec<(Real, Real)> = c.xi.iter().map(|&x| self.width.at(x)).collect();
         let lambda: Vec<Real> = (0..n).map(|i| c.sigma[i] * width[i].0).collect();
-        let stretching = if self.earth.depends_on_stretching() {
-            self.stretching(&order, &lambda)
-        } else {
-            vec![0.0; n]
-        };
+        if self.earth.depends_on_stretching() {
+            // A particle turns passive when it is compressed faster than the threshold and
+            // active when it stretches faster: between, it keeps its state, so that a deposit
+            // at rest, whose stretching is noise about zero, does not flip between the two.
+            let stretching = self.stretching(&order, &lambda);
+            let threshold = p.stretching_threshold;
+            let states: Vec<bool> = (0..n)
+                .map(|i| {
+                    let (theta, _) = self.bed.angle(self.column.xi[i]);
+                    let h = self.column.sigma[i] / p.density;
+                    let rate = threshold * (g * theta.cos().max(0.0) / h).sqrt();
+                    if stretching[i] < -rate {
+                        true
+                    } else if stretching[i] > rate {
+                        false
+                    } else {
+                        self.column.passive[i]
+                    }
+                })
+                .collect();
+            self.column.passive = states;
+        }
+        let c = &self.column;
         // Per particle: inclination, its rate, the pressure force across the section
         // F = ½ k g cos θ σ² W/ρ (N) and the wave speed c = √(k g cos θ h) (m/s).
         let local: Vec<(Real, Real, Real, Real)> = (0..n)
             .map(|i| {
                 let (theta, dtheta) = self.bed.angle(c.xi[i]);
-                let gn = self.earth.coefficient(stretching[i]) * g * theta.cos();
+                let gn = self.earth.coefficient(c.passive[i]) * g * theta.cos();
                 let pressure = 0.5 * gn * c.sigma[i] * c.sigma[i] / p.density * width[i].0;
                 (
                     theta,
@@ -522,6 +550,8 @@ impl DepthAveraged {
             let mut it = keep.iter();
             v.retain(|_| *it.next().unwrap_or(&true));
         }
+        let mut it = keep.iter();
+        c.passive.retain(|_| *it.next().unwrap_or(&true));
     }
 }
 

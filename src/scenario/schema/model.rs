@@ -80,6 +80,11 @@ pub struct DepthAveragedConfig {
     /// the sign follows the particles' noise (docs/model.md).
     #[serde(default = "default_stretching_smoothing")]
     pub stretching_smoothing: Real,
+    /// With `internal_friction_angle`: the stretching rate, in units of √(g cos θ/h), beyond
+    /// which a particle turns active or passive; within ± it a particle keeps its state (–).
+    /// Default 0.05: without it a deposit at rest flips between the two and never rests.
+    #[serde(default = "default_stretching_threshold")]
+    pub stretching_threshold: Real,
     /// Basal cohesion c (Pa): a shear stress the bed resists whatever the normal stress, added
     /// to the friction's; it stops a layer thinner than c/(ρ g (sin θ − cos θ tan δ)) on a
     /// slope steeper than δ. Default 0.
@@ -176,6 +181,9 @@ impl<'de> Deserialize<'de> for WidthKey {
 fn default_stretching_smoothing() -> Real {
     4.0
 }
+fn default_stretching_threshold() -> Real {
+    0.05
+}
 fn one() -> Real {
     1.0
 }
@@ -212,6 +220,7 @@ impl DepthAveragedConfig {
             curvature: self.curvature,
             cohesion: self.cohesion,
             stretching_smoothing: self.stretching_smoothing,
+            stretching_threshold: self.stretching_threshold,
         }
     }
 
@@ -222,6 +231,7 @@ impl DepthAveragedConfig {
             ("dx", self.dx),
             ("earth_pressure", self.earth_pressure),
             ("stretching_smoothing", self.stretching_smoothing),
+            ("stretching_threshold", self.stretching_threshold),
             ("h_factor", self.h_factor),
             ("gravity", self.gravity),
             ("curvature_length", self.curvature_length.unwrap_or(1.0)),
