@@ -240,7 +240,7 @@ fn the_pouliquen_law_is_the_depth_averaged_models_and_named_elsewhere() {
 #[test]
 fn savage_hutter_s_earth_pressure_is_active_on_a_stretching_cap_and_passive_on_a_compressed_one() {
     use talus::depth_averaged::EarthPressure;
-    // φ = 35° on the cap's bed, δ = 25°: k_act = 0.706, k_pass = 3.256.
+    // φ = 35° on the cap's bed, δ = 25°: k_act = 0.705, k_pass = 3.256.
     let earth = EarthPressure::savage_hutter(35.0, 25.0).unwrap();
     let EarthPressure::SavageHutter { active, passive } = earth else {
         unreachable!()
@@ -290,11 +290,7 @@ fn cohesion_slows_a_layer_by_c_over_rho_h_and_holds_one_thinner_than_its_yield_d
     run_to(&mut model, t);
     let c = model.column();
     let middle = (0..c.len())
-        .min_by(|&i, &j| {
-            (c.xi[i] - 150.0 - 0.0)
-                .abs()
-                .total_cmp(&(c.xi[j] - 150.0).abs())
-        })
+        .min_by(|&i, &j| (c.xi[i] - 150.0).abs().total_cmp(&(c.xi[j] - 150.0).abs()))
         .unwrap();
     // The middle keeps its depth until the rarefactions from the ends (2.9 m/s) reach it, after
     // 34 s. That depth is the kernel sum's on a uniform row, which is h to within the
@@ -379,7 +375,7 @@ fn a_channel_width_changes_the_mass_a_depth_makes_and_its_banks_hold_a_layer_at_
     let c = pool.column();
     let mut worst: Real = 0.0;
     for i in 0..c.len() {
-        // Two smoothing lengths inside the widening's ends, where W' jumps.
+        // 1 m (13 smoothing lengths) inside the widening's ends, where W' jumps.
         if (16.0..=34.0).contains(&c.xi[i]) {
             let (w, rate) = widening.at(c.xi[i]);
             let bank = 0.5 * G * 1.0 * rate / w;

@@ -93,8 +93,9 @@ fn with_tension_the_material_stays_dense_and_the_guard_says_nothing() {
     let series = std::fs::read_to_string(dir.path().join("dense/timeseries.csv")).unwrap();
     let fill = column(&series, "interior_fill");
     // Measured here: the interior's median fill stays within 0.97–1.01 through the slide, the
-    // impact and the deposit; without tension it falls to 0.32 by 1.8 s. 0.95 tells them apart
-    // with room for the flow's own few per cent.
+    // impact and the deposit; without tension it falls to 0.58 by 2.1 s. 0.95 tells them apart
+    // with room for the flow's own few per cent (a dense granular flow dilates by about that,
+    // GDR MiDi 2004).
     for r in data_rows(&series) {
         assert!(r[fill] > 0.95, "{r:?}");
     }

@@ -271,6 +271,49 @@ fn with_the_measured_wall_gradient_the_settled_load_holds_within_3_percent_too()
     }
 }
 
+/// The scene with the equation of state with tension, the measured wall gradient and the
+/// wall 0.5 L past the slope's foot (a dense flow stops short of the scene's own wall).
+fn dense_scene(l: Real) -> String {
+    let theta: Real = 35f64.to_radians();
+    let wall_s = 4.0 * l / theta.cos() + 1.0 * l;
+    scene(l, SCENE_CAPS)
+        .replace(
+            "viscous_step = \"cap_viscosity\"\n",
+            "viscous_step = \"cap_viscosity\"\ntension = true\nwall_pressure_along = \"measured\"\n[guards]\ndilation = \"stop\"\n",
+        )
+        .replace(
+            &format!("name = \"wall\"\ns = {wall_s}\n"),
+            &format!("name = \"wall\"\ns = {}\n", 4.5 * l),
+        )
+}
+
+#[test]
+fn with_tension_and_the_measured_wall_the_runout_height_and_impulse_hold_within_3_percent() {
+    // The four decades with the flow kept dense (the dilation guard stops any run whose
+    // interior opens up below a fill of 0.8) and the wall where the flow reaches it. Measured:
+    // runout 0.01 %, deposit height 0.5 %, impulse 2.5 % (held); settled force 3.7 %, peak
+    // force 3.2 %, k_peak 11 % and the deposit's length (1st to 99th percentile along x, set
+    // by the thin tail left on the slope) 60 % (reported, not held).
+    let runs: Vec<Dimensionless> = SCALES
+        .iter()
+        .map(|&l| {
+            let text = dense_scene(l);
+            assert!(text.contains("tension = true") && text.contains(&format!("s = {}", 4.5 * l)));
+            run_scene_at(l, &text)
+        })
+        .collect();
+    for (name, spread) in spreads(&runs) {
+        eprintln!("{name}: spread {:.2} %", 100.0 * spread);
+        if ["runout/L", "deposit height/L", "impulse/(ρ √g L^(5/2))"].contains(&name) {
+            assert!(
+                spread.is_finite() && spread < 0.03,
+                "{name} differs by {:.1} % over the four scales: {runs:?}",
+                100.0 * spread
+            );
+        }
+    }
+}
+
 #[test]
 fn the_papers_table_1_caps_are_not_the_same_at_two_scales() {
     // The trap the scene caps remove: Table 1's ζ¹_max = 0.5 Pa·s carries the friction of a

@@ -162,14 +162,6 @@ impl EarthPressure {
     pub fn depends_on_stretching(&self) -> bool {
         matches!(self, Self::SavageHutter { .. })
     }
-
-    /// The largest k it takes (–).
-    pub fn largest(&self) -> Real {
-        match *self {
-            Self::Constant(k) => k,
-            Self::SavageHutter { passive, .. } => passive,
-        }
-    }
 }
 
 #[cfg(test)]

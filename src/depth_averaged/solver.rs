@@ -174,7 +174,7 @@ pub struct DepthAveraged {
     ell_max: Real,
     time: Real,
     steps: u64,
-    /// Mass that left over either end of the bed (kg/m).
+    /// Mass that left over either end of the bed (kg over the width; kg/m at the default).
     outflow_mass: Real,
 }
 
@@ -483,7 +483,12 @@ impl DepthAveraged {
                 lift_off += 1;
             }
             let g_n = g * theta.cos();
-            let cohesion = p.cohesion / self.column.sigma[i];
+            // A particle lifting off the bed has no contact for the cohesion to act on.
+            let cohesion = if normal > 0.0 {
+                p.cohesion / self.column.sigma[i]
+            } else {
+                0.0
+            };
             let slowed =
                 |mu: Real| u.signum() * (u.abs() - dt * mu * normal - dt * cohesion).max(0.0);
             let mut next =

@@ -1,7 +1,8 @@
 //! The material's fill: how densely its particles fill the space they occupy, against the
 //! packing they were released in.
 //!
-//! A granular material without tension in its equation of state (Eq. 15 clamped at P ≥ 0)
+//! A granular material without tension in its equation of state (the founding paper's Eq. 15,
+//! P = c² (ρ − ρ₀), clamped at P ≥ 0)
 //! can dilate without limit: a sheared layer opens up to fills of 0.3–0.6 and runs thin and
 //! fast, while a dense granular flow dilates by a few per cent (its solid fraction falls from
 //! about 0.6 at rest to about 0.5 at the end of the dense regime, GDR MiDi 2004). The
@@ -12,7 +13,8 @@
 //!
 //! at the particles whose kernel support is full: those no wall touches and whose sum of
 //! kernel gradients is small against their fill, |Σⱼ (mⱼ/ρ₀) ∇W| h < 0.1 fᵢ (at a free surface
-//! of a lattice it is about 0.5, in the interior zero). A thin layer has no such particles
+//! of a lattice it is about 0.5, in the interior zero; 0.1 is a fixed part of the definition,
+//! not a tunable: it only decides which particles are looked at). A thin layer has no such particles
 //! (its support reaches the bed or the surface everywhere); its fill is then not measured.
 
 use crate::math::{Real, Vec2};
@@ -34,8 +36,6 @@ pub struct Fill {
     pub dilated_fraction: Real,
     /// Chainage range (m) of the dilated interior particles, (NaN, NaN) when there are none.
     pub dilated_s: (Real, Real),
-    /// The lowest interior fill (–) and where it is, (s, z) (m); NaN without an interior.
-    pub lowest: (Real, Real, Real),
 }
 
 /// The fill of the solver's particles now, with `min_fill` the admissible one (–).
@@ -78,8 +78,8 @@ pub fn fill(
     let sorted: Vec<Vec2> = order.iter().map(|&k| x[k]).collect();
     let r2 = radius * radius;
     let h = kernel.h;
-    // (fill, mass, s, z) of each interior particle.
-    let mut interior: Vec<(Real, Real, Real, Real)> = Vec::new();
+    // (fill, mass, s) of each interior particle.
+    let mut interior: Vec<(Real, Real, Real)> = Vec::new();
     for k in 0..n {
         let i = order[k];
         if near_wall[i] {
@@ -93,7 +93,7 @@ pub fn fill(
             g += kernel.grad(rij) * v;
         });
         if g.norm() * h < INTERIOR_GRADIENT * f {
-            interior.push((f, m[i], x[i].x, x[i].y));
+            interior.push((f, m[i], x[i].x));
         }
     }
     if interior.is_empty() {
@@ -102,22 +102,15 @@ pub fn fill(
             median: Real::NAN,
             dilated_fraction: 0.0,
             dilated_s: (Real::NAN, Real::NAN),
-            lowest: (Real::NAN, Real::NAN, Real::NAN),
         };
     }
     // Folds from +0: an empty sum of floats is −0.
     let total: Real = interior.iter().fold(0.0, |a, p| a + p.1);
-    let dilated: Vec<&(Real, Real, Real, Real)> =
-        interior.iter().filter(|p| p.0 < min_fill).collect();
+    let dilated: Vec<&(Real, Real, Real)> = interior.iter().filter(|p| p.0 < min_fill).collect();
     let dilated_mass: Real = dilated.iter().fold(0.0, |a, p| a + p.1);
     let dilated_s = dilated
         .iter()
         .fold((Real::NAN, Real::NAN), |(a, b), p| (a.min(p.2), b.max(p.2)));
-    let lowest = interior
-        .iter()
-        .fold((Real::INFINITY, Real::NAN, Real::NAN), |best, p| {
-            if p.0 < best.0 { (p.0, p.2, p.3) } else { best }
-        });
     let mut by_fill = interior.clone();
     by_fill.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut below = 0.0;
@@ -134,7 +127,6 @@ pub fn fill(
         median,
         dilated_fraction: dilated_mass / total,
         dilated_s,
-        lowest,
     }
 }
 

@@ -28,7 +28,7 @@ pub const FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8] = b"talus checkpoint\n";
 
 /// The layout of what follows; a file of another is refused.
-const FORMAT: u32 = 4;
+const FORMAT: u32 = 5;
 
 /// Why a checkpoint cannot be read or used.
 #[derive(Debug, thiserror::Error)]

@@ -346,9 +346,10 @@ pub struct GuardLimits {
     pub max_output_times: u64,
     /// Lowest fill an interior particle may have before it counts as dilated (–): the kernel
     /// sum of its neighbours' rest volumes, 1 in the packing of the release (the measure
-    /// module `fill` has the definition). A dense granular flow dilates by a few per cent
-    /// (solid fraction from about 0.6 at rest to about 0.5 at the end of the dense regime,
-    /// GDR MiDi 2004); below 0.8 the material has opened up beyond that. Default 0.8.
+    /// module `fill` has the definition). A dense granular flow's solid fraction falls from
+    /// about 0.6 at rest to about 0.5 at the end of the dense regime (GDR MiDi 2004), a fill of
+    /// about 0.83; below 0.8 the material has opened up beyond a dense flow. Slice runs only.
+    /// Default 0.8.
     #[serde(default = "default_min_fill")]
     pub min_fill: Real,
     /// Largest share of the interior's mass that may be dilated at an output time before the

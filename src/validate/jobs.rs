@@ -105,9 +105,11 @@ impl Validator {
         let mut scene = Scene::build(scenario, &path).map_err(|e| case_error(name, e))?;
         init(&mut scene.solver);
         let (ran, failure) = self.run_built(name, scene, threads)?;
-        match failure {
-            Some(f) => Err(case_error(name, format!("the run stopped: {f}"))),
-            None => Ok(ran),
+        match (failure, &ran.summary.error) {
+            (Some(f), _) => Err(case_error(name, format!("the run stopped: {f}"))),
+            // The run's own guard (the dilation guard) stopped it.
+            (None, Some(e)) => Err(case_error(name, format!("the run stopped: {e}"))),
+            (None, None) => Ok(ran),
         }
     }
 

@@ -162,7 +162,7 @@ fn html(s: &DepthAveragedSummary, resolved: &str, figures: &str) -> String {
     }
     let _ = writeln!(
         h,
-        "<li><b>Mass balance</b>: relative error {} (outflow {} kg/m of {} kg/m released).</li>\n</ul>",
+        "<li><b>Mass balance</b>: relative error {} (outflow {} of {} released; kg per m of width, or kg over the channel's width when depth_averaged.width sets one).</li>\n</ul>",
         num(s.mass_balance.relative_error),
         num(s.mass_balance.outflow_kg_per_m),
         num(s.mass_balance.initial_kg_per_m)
@@ -180,7 +180,7 @@ fn html(s: &DepthAveragedSummary, resolved: &str, figures: &str) -> String {
     let _ = writeln!(h, "<h2>Plots</h2>\n{figures}");
     let _ = writeln!(
         h,
-        "<h2>Limits of the model</h2>\n<ul>\n<li>Depth-averaged along a 2D path: no lateral spreading; masses and discharges are per metre of width.</li>\n<li>One speed through the depth, a hydrostatic pressure scaled by the earth-pressure coefficient k, and the basal friction alone (Coulomb or Voellmy): no velocity profile, no dead zone, and nothing of what a structure sees; run the slice for that.</li>\n<li>The front is the farthest particle at least depth_averaged.front_depth deep; on avaAlr it moves by 0.2 % from a spacing of 1.5 m to 0.5 m, and by 5–20 % with how the bed's curvature is read (depth_averaged.curvature_length; docs/validation.md).</li>\n<li>The bed curvature enters the normal stress; where it would make it negative (a convex bend taken fast) the friction is set to zero for that step and counted ({} particle-steps here).</li>\n</ul>",
+        "<h2>Limits of the model</h2>\n<ul>\n<li>Depth-averaged along a 2D path: no lateral spreading; the channel's width is depth_averaged.width (1 m, per metre of width, unless set), its banks without friction.</li>\n<li>One speed through the depth, a hydrostatic pressure scaled by the earth-pressure coefficient k (a constant, or Savage and Hutter's active/passive pair), and the basal friction (Coulomb, Voellmy or Pouliquen's, with the optional cohesion) alone: no velocity profile, no dead zone, and nothing of what a structure sees; run the slice for that.</li>\n<li>The front is the farthest particle at least depth_averaged.front_depth deep; on avaAlr it moves by 0.2 % from a spacing of 1.5 m to 0.5 m, and by 5–20 % with how the bed's curvature is read (depth_averaged.curvature_length; docs/validation.md).</li>\n<li>The bed curvature enters the normal stress; where it would make it negative (a convex bend taken fast) the friction is set to zero for that step and counted ({} particle-steps here).</li>\n</ul>",
         s.lift_off_particle_steps
     );
     let _ = writeln!(

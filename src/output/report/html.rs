@@ -355,6 +355,18 @@ fn guards_answer(h: &mut String, s: &Summary) {
             g.escaped
         ));
     }
+    if let Some(d) = &g.dilation {
+        fired.push(format!(
+            "the material dilated: at t = {} s {:.1} % of its interior's mass, between s = {:.3} and {:.3} m, had a fill below guards.min_fill = {} (the most, {:.1} %, at t = {} s)",
+            d.first_time_s,
+            100.0 * d.first_fraction,
+            d.first_from_s_m,
+            d.first_to_s_m,
+            d.min_fill,
+            100.0 * d.largest_fraction,
+            d.largest_time_s
+        ));
+    }
     if g.viscosity_capped_particle_steps > 0 {
         fired.push(format!(
             "the apparent viscosity was lowered to what the step carries in {} particle-steps",

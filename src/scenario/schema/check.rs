@@ -120,7 +120,7 @@ impl Scenario {
             (
                 "channel",
                 self.channel.is_some(),
-                "it runs per metre of width",
+                "its channel is depth_averaged.width, without side-wall friction",
             ),
             (
                 "structure",
@@ -188,7 +188,7 @@ impl Scenario {
             (
                 "channel",
                 self.channel.is_some(),
-                "the approach runs per metre of width",
+                "the approach's channel is depth_averaged.width, without side-wall friction",
             ),
             (
                 "end.steady_window",
