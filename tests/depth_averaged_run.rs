@@ -284,6 +284,10 @@ fn what_the_depth_averaged_model_has_no_form_for_is_refused_naming_the_key() {
             SLOPE.replace("dx = 1.0", "dx = 1.0\nwidth = 0.0"),
             "depth_averaged.width",
         ),
+        (
+            format!("{SLOPE}[guards]\ndilation = \"stop\"\n"),
+            "guards.dilation",
+        ),
     ];
     for (k, (text, key)) in cases.iter().enumerate() {
         let name = format!("bad{k}.toml");

@@ -54,7 +54,8 @@ pub fn hand_over_s(scenario: &Scenario) -> Real {
 
 /// The approach's scenario: the depth-averaged model over the whole profile. It drops what
 /// only the slice has (the cut, the end walls, the structures, `[numerics]`, the dead-zone
-/// threshold and the stations that take velocity profiles or stand in the kept part), fixes
+/// threshold, the dilation guard and the stations that take velocity profiles or stand in the
+/// kept part), fixes
 /// the profile's simplification to the slice's (a tenth of `numerics.dx`, unless set), and
 /// adds the hand-over station.
 pub fn approach_scenario(scenario: &Scenario) -> Scenario {
@@ -70,6 +71,10 @@ pub fn approach_scenario(scenario: &Scenario) -> Scenario {
     a.structures.clear();
     a.numerics = None;
     a.measure.rest_speed = None;
+    let defaults = crate::sph::GuardLimits::default();
+    a.guards.dilation = defaults.dilation;
+    a.guards.min_fill = defaults.min_fill;
+    a.guards.max_dilated_fraction = defaults.max_dilated_fraction;
     a.stations.retain(|st| {
         st.s < s && st.times.is_empty() && st.window.is_none() && st.half_width.is_none()
     });

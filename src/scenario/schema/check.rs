@@ -153,6 +153,21 @@ impl Scenario {
                 "measure.rest_speed: {model} has no dead zones to measure; end a run at rest with end.rest_speed"
             ));
         }
+        let guards = crate::sph::GuardLimits::default();
+        for (key, changed) in [
+            ("guards.dilation", self.guards.dilation != guards.dilation),
+            ("guards.min_fill", self.guards.min_fill != guards.min_fill),
+            (
+                "guards.max_dilated_fraction",
+                self.guards.max_dilated_fraction != guards.max_dilated_fraction,
+            ),
+        ] {
+            if changed {
+                return Err(format!(
+                    "{key}: not available in {model}: it has no vertical structure, so no interior fill to measure (the dilation guard is the slice's)"
+                ));
+            }
+        }
         Ok(())
     }
 
