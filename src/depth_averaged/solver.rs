@@ -219,7 +219,8 @@ impl DepthAveraged {
         // Settle σ and ℓ on each other before the first step.
         for _ in 0..4 {
             let order = model.order();
-            model.update_density(&order);
+            let width = model.widths();
+            model.update_density(&order, &width);
         }
         model
     }
@@ -241,7 +242,8 @@ impl DepthAveraged {
         }
         for _ in 0..4 {
             let order = self.order();
-            self.update_density(&order);
+            let width = self.widths();
+            self.update_density(&order, &width);
         }
         self
     }
@@ -338,9 +340,15 @@ impl DepthAveraged {
         lo..hi
     }
 
+    /// The channel's width and its rate at each particle, by index.
+    fn widths(&self) -> Vec<(Real, Real)> {
+        self.column.xi.iter().map(|&x| self.width.at(x)).collect()
+    }
+
     /// The line density λᵢ = Σⱼ mⱼ W(ξᵢ − ξⱼ, ℓᵢ) (kg per metre of bed) with the current ℓᵢ,
-    /// σᵢ = λᵢ/W(ξᵢ), then ℓᵢ = η mᵢ/λᵢ (bounded by `ell_max`) for the next sum.
-    fn update_density(&mut self, order: &[usize]) {
+    /// σᵢ = λᵢ/W(ξᵢ) with `width` from `widths`, then ℓᵢ = η mᵢ/λᵢ (bounded by
+    /// `ell_max`) for the next sum.
+    fn update_density(&mut self, order: &[usize], width: &[(Real, Real)]) {
         let c = &self.column;
         let eta = self.params.h_factor;
         let new: Vec<(Real, Real)> = (0..order.len())
@@ -354,7 +362,7 @@ impl DepthAveraged {
                         c.m[j] * kernel(c.xi[i] - c.xi[j], c.ell[i])
                     })
                     .sum();
-                let sigma = lambda / self.width.at(c.xi[i]).0;
+                let sigma = lambda / width[i].0;
                 (sigma, (eta * c.m[i] / lambda).min(self.ell_max))
             })
             .collect();
@@ -370,10 +378,12 @@ impl DepthAveraged {
         let p = self.params;
         let g = p.gravity;
         let order = self.order();
-        self.update_density(&order);
+        // Widths and inclinations at the particles, which do not move until the drift.
+        let width = self.widths();
+        self.update_density(&order, &width);
         let c = &self.column;
         let n = c.len();
-        let width: Vec<(Real, Real)> = c.xi.iter().map(|&x| self.width.at(x)).collect();
+        let angles: Vec<(Real, Real)> = c.xi.iter().map(|&x| self.bed.angle(x)).collect();
         let lambda: Vec<Real> = (0..n).map(|i| c.sigma[i] * width[i].0).collect();
         if self.earth.depends_on_stretching() {
             // A particle turns passive when it is compressed faster than the threshold and
@@ -383,7 +393,7 @@ impl DepthAveraged {
             let threshold = p.stretching_threshold;
             let states: Vec<bool> = (0..n)
                 .map(|i| {
-                    let (theta, _) = self.bed.angle(self.column.xi[i]);
+                    let theta = angles[i].0;
                     let h = self.column.sigma[i] / p.density;
                     let rate = threshold * (g * theta.cos().max(0.0) / h).sqrt();
                     if stretching[i] < -rate {
@@ -402,7 +412,7 @@ impl DepthAveraged {
         // F = ½ k g cos θ σ² W/ρ (N) and the wave speed c = √(k g cos θ h) (m/s).
         let local: Vec<(Real, Real, Real, Real)> = (0..n)
             .map(|i| {
-                let (theta, dtheta) = self.bed.angle(c.xi[i]);
+                let (theta, dtheta) = angles[i];
                 let gn = self.earth.coefficient(c.passive[i]) * g * theta.cos();
                 let pressure = 0.5 * gn * c.sigma[i] * c.sigma[i] / p.density * width[i].0;
                 (
