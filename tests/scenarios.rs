@@ -29,8 +29,8 @@ fn every_shipped_scenario_builds() {
         assert!(filled, "{}: no particles and no inflow", path.display());
         built.push(path);
     }
-    // The eleven shipped at the time of writing; a scenario removed by mistake shows here.
-    assert!(built.len() >= 11, "{built:?}");
+    // The thirteen shipped at the time of writing; a scenario removed by mistake shows here.
+    assert!(built.len() >= 13, "{built:?}");
 }
 
 /// A shipped scenario (its first `seconds`, or to its end) at 1, 2 and 4 threads: every table
@@ -223,4 +223,44 @@ fn the_dam_scene_hands_the_approach_over_to_the_slice() {
     let station = plan.approach.scenario.stations.last().expect("a station");
     assert_eq!(station.name.as_deref(), Some("hand-over"));
     assert_eq!(station.s, 2450.5);
+}
+
+/// The resolved dam scene puts at least ten particles through the deepest flow its approach
+/// hands over, with a sound speed at least ten times the fastest inflow (a density error of
+/// about 1 %, Monaghan 1994): the two conditions that make its slice resolved, read from the
+/// approach's own hydrograph rather than from the scenario's comment.
+#[test]
+fn the_resolved_dam_scene_resolves_the_flow_it_is_handed() {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/avaAlr_dam_resolved.toml");
+    let Prepared::HandOver(plan) = prepare_model(&file, &[]).expect("builds") else {
+        panic!("avaAlr_dam_resolved runs a hand-over");
+    };
+    let scenario = talus::scenario::Scenario::load(&file).expect("loads");
+    let numerics = scenario.numerics.expect("a [numerics] table");
+    let (dx, c) = (numerics.dx, numerics.sound_speed);
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let options = RunOptions {
+        out_dir: dir.path().join("approach"),
+        threads: 2,
+        force: false,
+        interrupt: None,
+        checkpoint_every: None,
+    };
+    run_depth_averaged(*plan.approach, &options, &mut |_, _| {}).expect("the approach runs");
+    let text = std::fs::read_to_string(options.out_dir.join("hydrographs.csv")).expect("written");
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let (station, depth, speed) = (col("station"), col("depth_m"), col("speed_m_s"));
+    let (mut h_max, mut u_max) = (0.0f64, 0.0f64);
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        if cells[station] != "hand-over" {
+            continue;
+        }
+        h_max = h_max.max(cells[depth].parse().expect("a depth"));
+        u_max = u_max.max(cells[speed].parse().expect("a speed"));
+    }
+    assert!(h_max / dx >= 10.0, "{h_max} m deep at Δx = {dx} m");
+    assert!(c >= 10.0 * u_max, "c = {c} m/s against {u_max} m/s");
 }

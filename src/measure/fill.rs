@@ -16,6 +16,11 @@
 //! of a lattice it is about 0.5, in the interior zero; 0.1 is a fixed part of the definition,
 //! not a tunable: it only decides which particles are looked at). A thin layer has no such particles
 //! (its support reaches the bed or the surface everywhere); its fill is then not measured.
+//!
+//! Its dilated share is judged only over an interior of at least as many particles as one
+//! kernel support holds, π (2h)² / (m/ρ₀) (about 18 at h = 1.2 Δx): a few particles below the
+//! fill, where a flow is just entering or thinning out, are not an opened-up material but one
+//! support's noise. Below that the share is 0 and its range empty; the median is still given.
 
 use crate::math::{Real, Vec2};
 use crate::sph::kernel::CubicSpline;
@@ -106,7 +111,14 @@ pub fn fill(
     }
     // Folds from +0: an empty sum of floats is −0.
     let total: Real = interior.iter().fold(0.0, |a, p| a + p.1);
-    let dilated: Vec<&(Real, Real, Real)> = interior.iter().filter(|p| p.0 < min_fill).collect();
+    let volume: Real = interior.iter().fold(0.0, |a, p| a + p.1) / rho0;
+    let support_particles =
+        std::f64::consts::PI * (2.0 * h) * (2.0 * h) / (volume / interior.len() as Real);
+    let judged = interior.len() as Real >= support_particles;
+    let dilated: Vec<&(Real, Real, Real)> = interior
+        .iter()
+        .filter(|p| judged && p.0 < min_fill)
+        .collect();
     let dilated_mass: Real = dilated.iter().fold(0.0, |a, p| a + p.1);
     let dilated_s = dilated
         .iter()
@@ -175,5 +187,15 @@ mod tests {
         let f = fill(&x, &m, &vec![true; x.len()], &kernel, 1000.0, 0.8, None);
         assert_eq!(f.interior, 0);
         assert!(f.median.is_nan() && f.dilated_fraction == 0.0);
+        // A dilated block of 5 × 5: its interior (the 3 × 3 particles no missing neighbour is within 2h of,
+        // fewer than the 18 of one support) is measured but not judged.
+        let (x, m) = block(5, 5, dx, 1.25);
+        let f = fill(&x, &m, &vec![false; x.len()], &kernel, 1000.0, 0.8, None);
+        assert!(
+            f.interior > 0 && (f.interior as Real) < 18.0,
+            "{}",
+            f.interior
+        );
+        assert!(f.median < 0.8 && f.dilated_fraction == 0.0 && f.dilated_s.0.is_nan());
     }
 }

@@ -57,7 +57,7 @@ pub const COLUMNS: &[(&str, &str)] = &[
     ),
     (
         "dilated_fraction",
-        "share of the interior's mass with a fill below guards.min_fill",
+        "share of the interior's mass with a fill below guards.min_fill (0 while the interior holds fewer particles than one kernel support)",
     ),
     (
         "dilated_from_s_m",
