@@ -18,8 +18,11 @@ use crate::output::plot::{Figure, Mark, Panel, PanelSeries, Style};
 use crate::output::report::Table;
 use crate::output::summary::Summary;
 use crate::output::{OutputError, atomic};
-use crate::run::{finished_run, prepare_with, run_into_own_folder};
-use crate::scenario::schema::ReferenceConfig;
+use crate::run::{
+    HandOver, Prepared, RunOptions, approach_dir, finished_run, prepare_model, run_depth_averaged,
+    run_into_own_folder,
+};
+use crate::scenario::schema::{ReferenceConfig, Runs};
 use crate::scenario::{Override, Scenario, ScenarioError};
 
 /// Why a convergence study could not be made.
@@ -180,7 +183,15 @@ pub fn converge(
     // Read the earlier studies and apply every option first: a bad file or option stops the
     // study before any run.
     let earlier = read_earlier(before)?;
-    let reference = Scenario::load(scenario_path)?.reference;
+    let scenario = Scenario::load(scenario_path)?;
+    // Checked before `--dx` sets numerics.dx, which a depth-averaged scenario has no table for.
+    if scenario.runs() == Ok(Runs::DepthAveraged) {
+        return Err(ConvergeError::Scenario(ScenarioError::Invalid {
+            path: scenario_path.to_path_buf(),
+            message: DEPTH_AVERAGED.to_string(),
+        }));
+    }
+    let reference = scenario.reference;
     let mut variants = vec![("as given".to_string(), Vec::new())];
     for label in options {
         let option =
@@ -305,6 +316,9 @@ fn coarsest_within(label: &str, spacings: &[Real], errors: &[Vec<Real>], tol: Re
     chosen
 }
 
+/// Why a depth-averaged scenario has no study.
+const DEPTH_AVERAGED: &str = "a depth-averaged scenario: `talus converge` varies numerics.dx, the slice's spacing; run the depth-averaged model at other spacings with `talus run --set depth_averaged.dx=…`";
+
 /// One run of the study: the scenario with `overrides` set, into `dir`.
 fn run_one(
     source: &Path,
@@ -319,7 +333,11 @@ fn run_one(
         option: option.to_string(),
         message,
     };
-    let scene = prepare_with(source, overrides).map_err(|e| err(e.to_string()))?;
+    let scene = match prepare_model(source, overrides).map_err(|e| err(e.to_string()))? {
+        Prepared::Slice(scene) => *scene,
+        Prepared::HandOver(plan) => return run_hand_over_one(*plan, dir, threads, reuse, &err),
+        Prepared::DepthAveraged(_) => return Err(err(DEPTH_AVERAGED.to_string())),
+    };
     if reuse && let Some(done) = finished_run(&scene, dir) {
         return Ok(done);
     }
@@ -331,6 +349,58 @@ fn run_one(
         return Err(err(format!("the run stopped: {e}")));
     }
     Ok(outcome.summary)
+}
+
+/// One run of a hand-over study into `dir`: the approach into `dir/approach` (seconds), then
+/// the slice at the spacing set, read from `dir` instead when `reuse` finds it completed from
+/// the same resolved scenario (the approach, seconds long and the same at every run, runs
+/// again either way). The summary is the slice's, its wall time the approach's and the
+/// slice's together.
+fn run_hand_over_one(
+    plan: HandOver,
+    dir: &Path,
+    threads: usize,
+    reuse: bool,
+    err: &dyn Fn(String) -> ConvergeError,
+) -> Result<Summary, ConvergeError> {
+    let approach_dir = approach_dir(dir);
+    let options = RunOptions {
+        out_dir: approach_dir.clone(),
+        threads,
+        force: true,
+        interrupt: None,
+        checkpoint_every: None,
+    };
+    let HandOver { approach, slice } = plan;
+    let approach =
+        run_depth_averaged(*approach, &options, &mut |_, _| {}).map_err(|e| err(e.to_string()))?;
+    let approach_wall = approach.summary.run.wall_time_s;
+    let scene = match slice.scene(&approach, &approach_dir) {
+        Ok(Ok(scene)) => scene,
+        Ok(Err(no)) => {
+            let why = approach.summary.error.as_deref().unwrap_or("");
+            return Err(err(format!("no slice ran: {no} {why}")
+                .trim_end()
+                .to_string()));
+        }
+        Err(e) => return Err(err(e.to_string())),
+    };
+    let mut summary = match reuse.then(|| finished_run(&scene, dir)).flatten() {
+        Some(done) => done,
+        None => {
+            let outcome =
+                run_into_own_folder(scene, dir, threads).map_err(|e| err(e.to_string()))?;
+            if let Some(f) = outcome.failure {
+                return Err(err(format!("the run stopped: {f}")));
+            }
+            outcome.summary
+        }
+    };
+    if let Some(e) = &summary.error {
+        return Err(err(format!("the run stopped: {e}")));
+    }
+    summary.run.wall_time_s += approach_wall;
+    Ok(summary)
 }
 
 /// An extrapolated limit and how it was found.
@@ -470,7 +540,7 @@ fn write(
 /// `convergence.csv`: one row a run, its header saying what each column holds.
 fn write_csv(c: &Convergence, dir: &Path, scenario: &Path) -> Result<(), ConvergeError> {
     let mut csv = format!(
-        "# talus convergence study of {}\n# option: the TOML override of the run (`as given`: the scenario); dx_m: particle spacing (m); particles at the start; steps; particle_steps: sum of particles over steps; wall_time_s: the step loop's wall time (s); peak_solver_bytes: largest heap of the solver's particle data and neighbour structure\n# result columns: runout_s_m (m), max_speed_m_s (m/s), peak_pressure_pa (first structure, Pa), dead_zone_max_length_m (first structure, m); error_<result>: estimated relative discretisation error of that result (see convergence.md for how)\n",
+        "# talus convergence study of {}\n# option: the TOML override of the run (`as given`: the scenario); dx_m: particle spacing (m); particles at the start (0 where an inlet feeds the slice, as in a hand-over); steps; particle_steps: sum of particles over steps; wall_time_s: the step loop's wall time (s; of a hand-over, the approach's and the slice's); peak_solver_bytes: largest heap of the solver's particle data and neighbour structure\n# result columns: runout_s_m (m), max_speed_m_s (m/s), peak_pressure_pa (first structure, Pa), dead_zone_max_length_m (first structure, m); error_<result>: estimated relative discretisation error of that result (see convergence.md for how)\n",
         scenario.display()
     );
     csv.push_str("option,dx_m,particles,steps,particle_steps,wall_time_s,peak_solver_bytes");

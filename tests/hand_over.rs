@@ -321,3 +321,86 @@ fn talus_run_writes_both_parts_with_their_reports_and_says_where_each_model_ran(
         .unwrap();
     assert!(rebuilt.status.success(), "{rebuilt:?}");
 }
+
+/// `talus converge` of a hand-over runs the hand-over at each spacing (the approach into each
+/// run's `approach/`, then the slice), not the scenario as a slice of its release (whose
+/// summary has no hand-over, and whose runs would be refused at a spacing over half the
+/// release's depth, a depth the hand-over's slice never has).
+#[test]
+fn converge_of_a_hand_over_hands_over_at_every_spacing() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = flume("keep = [0.7, 2.7320508075688772]", (0.1, 0.4), 1.0);
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.path().join("study");
+    let study = talus::converge::converge(
+        &path,
+        &[0.01, 0.005],
+        &[],
+        None,
+        &[],
+        &out,
+        2,
+        false,
+        &mut |_, _| {},
+    )
+    .expect("the study runs");
+    assert_eq!(study.levels.len(), 2);
+    for level in &study.levels {
+        let run = out.join(format!("option0_dx{:.6}", level.dx));
+        let approach: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(run.join("approach/summary.json")).expect("an approach"),
+        )
+        .unwrap();
+        let slice: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap())
+                .unwrap();
+        assert!(slice["derived"]["hand_over"].is_object(), "{run:?}");
+        // The study's wall time is the approach's and the slice's.
+        let walls = approach["run"]["wall_time_s"].as_f64().unwrap()
+            + slice["run"]["wall_time_s"].as_f64().unwrap();
+        assert!((level.wall_time_s - walls).abs() < 1e-9, "{level:?}");
+        assert!(level.particle_steps > 0, "{level:?}");
+    }
+    // Again with `reuse`: the slices are read, not run (their summaries, wall times and all,
+    // are the same bytes), while each approach runs again.
+    let summaries = |study: &Path| -> Vec<String> {
+        ["option0_dx0.010000", "option0_dx0.005000"]
+            .iter()
+            .map(|d| std::fs::read_to_string(study.join(d).join("summary.json")).unwrap())
+            .collect()
+    };
+    let before = summaries(&out);
+    let again = talus::converge::converge(
+        &path,
+        &[0.01, 0.005],
+        &[],
+        None,
+        &[],
+        &out,
+        2,
+        true,
+        &mut |_, _| {},
+    )
+    .expect("the study is read again");
+    assert_eq!(summaries(&out), before);
+    assert_eq!(again.levels.len(), 2);
+    // A depth-averaged scenario has no slice spacing to vary: refused, by name, before any run.
+    let da =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/avaAlr_depth_averaged_coulomb.toml");
+    let e = talus::converge::converge(
+        &da,
+        &[1.0],
+        &[],
+        None,
+        &[],
+        &dir.path().join("da"),
+        2,
+        false,
+        &mut |_, _| {},
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("depth-averaged scenario"), "{e}");
+    assert!(!dir.path().join("da").exists());
+}

@@ -227,8 +227,9 @@ fn the_dam_scene_hands_the_approach_over_to_the_slice() {
 
 /// The resolved dam scene puts at least ten particles through the deepest flow its approach
 /// hands over, with a sound speed at least ten times the fastest inflow (a density error of
-/// about 1 %, Monaghan 1994): the two conditions that make its slice resolved, read from the
-/// approach's own hydrograph rather than from the scenario's comment.
+/// about 1 %, Monaghan 1994): the two conditions on what enters its slice, read from the
+/// approach's own hydrograph rather than from the scenario's comment. (Inside the slice the
+/// first particles to enter reach 32.6 m/s, c/9.2: docs/validation.md.)
 #[test]
 fn the_resolved_dam_scene_resolves_the_flow_it_is_handed() {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/avaAlr_dam_resolved.toml");

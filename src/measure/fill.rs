@@ -37,7 +37,7 @@ pub struct Fill {
     /// Mass-weighted median fill of the interior (–); NaN without an interior.
     pub median: Real,
     /// Share of the interior's mass whose fill is below the admissible one (–); 0 without an
-    /// interior.
+    /// interior, or with one of fewer particles than one kernel support holds (not judged).
     pub dilated_fraction: Real,
     /// Chainage range (m) of the dilated interior particles, (NaN, NaN) when there are none.
     pub dilated_s: (Real, Real),
@@ -111,9 +111,8 @@ pub fn fill(
     }
     // Folds from +0: an empty sum of floats is −0.
     let total: Real = interior.iter().fold(0.0, |a, p| a + p.1);
-    let volume: Real = interior.iter().fold(0.0, |a, p| a + p.1) / rho0;
     let support_particles =
-        std::f64::consts::PI * (2.0 * h) * (2.0 * h) / (volume / interior.len() as Real);
+        std::f64::consts::PI * (2.0 * h) * (2.0 * h) / (total / rho0 / interior.len() as Real);
     let judged = interior.len() as Real >= support_particles;
     let dilated: Vec<&(Real, Real, Real)> = interior
         .iter()
@@ -197,5 +196,10 @@ mod tests {
             f.interior
         );
         assert!(f.median < 0.8 && f.dilated_fraction == 0.0 && f.dilated_s.0.is_nan());
+        // A dilated block of 8 × 8: an interior of 6 × 6 = 36, two supports' worth: judged.
+        let (x, m) = block(8, 8, dx, 1.25);
+        let f = fill(&x, &m, &vec![false; x.len()], &kernel, 1000.0, 0.8, None);
+        assert!(f.interior as Real >= 18.0, "{}", f.interior);
+        assert_eq!(f.dilated_fraction, 1.0);
     }
 }
