@@ -333,18 +333,20 @@ fn converge_of_a_hand_over_hands_over_at_every_spacing() {
     let path = dir.path().join("scene.toml");
     std::fs::write(&path, text).unwrap();
     let out = dir.path().join("study");
-    let study = talus::converge::converge(
-        &path,
-        &[0.01, 0.005],
-        &[],
-        None,
-        &[],
-        &out,
-        2,
-        false,
-        &mut |_, _| {},
-    )
-    .expect("the study runs");
+    let run_study = |reuse: bool| {
+        talus::converge::converge(
+            &path,
+            &[0.01, 0.005],
+            &[],
+            None,
+            &[],
+            &out,
+            2,
+            reuse,
+            &mut |_, _| {},
+        )
+    };
+    let study = run_study(false).expect("the study runs");
     assert_eq!(study.levels.len(), 2);
     for level in &study.levels {
         let run = out.join(format!("option0_dx{:.6}", level.dx));
@@ -371,18 +373,7 @@ fn converge_of_a_hand_over_hands_over_at_every_spacing() {
             .collect()
     };
     let before = summaries(&out);
-    let again = talus::converge::converge(
-        &path,
-        &[0.01, 0.005],
-        &[],
-        None,
-        &[],
-        &out,
-        2,
-        true,
-        &mut |_, _| {},
-    )
-    .expect("the study is read again");
+    let again = run_study(true).expect("the study is read again");
     assert_eq!(summaries(&out), before);
     assert_eq!(again.levels.len(), 2);
     // A depth-averaged scenario has no slice spacing to vary: refused, by name, before any run.
