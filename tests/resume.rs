@@ -380,3 +380,52 @@ fn copy_dir(from: &Path, to: &Path) {
         }
     }
 }
+
+/// The slice of a hand-over, stopped and resumed, ends as the hand-over made in one go: the
+/// slice is built again from the run directory's `approach/` (its summary and hydrograph), not
+/// from the scenario's release, which lies outside the kept part.
+#[test]
+fn a_hand_over_slice_stopped_and_resumed_ends_as_the_hand_over_in_one_go() {
+    use talus::run::{Prepared, prepare_model, run_depth_averaged, run_hand_over};
+    let dir = tempfile::tempdir().unwrap();
+    // The validation's hand-over flume, coarser and shorter.
+    let scenario = dir.path().join("hand_over.toml");
+    std::fs::write(
+        &scenario,
+        include_str!("../src/validate/scenes/hand_over_flume.toml"),
+    )
+    .unwrap();
+    let overrides: Vec<Override> = [
+        ("numerics.dx", toml::Value::Float(0.005)),
+        ("depth_averaged.dx", toml::Value::Float(0.0025)),
+        ("end.time", toml::Value::Float(1.2)),
+    ]
+    .into_iter()
+    .map(|(key, value)| Override::new("--set", key, value))
+    .collect();
+    let plan = || match prepare_model(&scenario, &overrides).unwrap() {
+        Prepared::HandOver(plan) => *plan,
+        _ => panic!("a hand-over"),
+    };
+    let one_go = dir.path().join("one_go");
+    let whole = run_hand_over(plan(), &options(&one_go, 2, None)).unwrap();
+    let slice = whole.slice.expect("the flow reaches the kept part");
+    let stop = 0.5 * slice.summary.end_time_s;
+    // The same hand-over, its slice asked to stop half way, then resumed on one thread.
+    let parts = dir.path().join("parts");
+    let talus::run::HandOver { approach, slice } = plan();
+    let approach_dir = talus::run::approach_dir(&parts);
+    let approach =
+        run_depth_averaged(*approach, &options(&approach_dir, 2, None), &mut |_, _| {}).unwrap();
+    let scene = slice.scene(&approach, &approach_dir).unwrap().unwrap();
+    let (flag, mut progress) = stop_at(stop);
+    let slice_options = RunOptions {
+        force: true,
+        ..options(&parts, 2, Some(flag))
+    };
+    let stopped = run_scene(scene, &slice_options, &mut progress).unwrap();
+    assert_eq!(stopped.summary.status.to_string(), "interrupted");
+    let resumed = continued(&parts, 1, None);
+    assert_eq!(resumed.summary.status.to_string(), "completed");
+    assert_same_run(&one_go, &parts);
+}

@@ -168,7 +168,16 @@ impl HandOverSlice {
         approach: &DepthAveragedOutcome,
         approach_dir: &Path,
     ) -> Result<Result<Scene, NoSlice>, ScenarioError> {
-        let a = &approach.summary;
+        self.scene_after(&approach.summary, approach_dir)
+    }
+
+    /// [`HandOverSlice::scene`] from the approach's summary `a` alone, as `talus resume` reads
+    /// it back from `approach/summary.json`.
+    pub fn scene_after(
+        &self,
+        a: &crate::output::depth_averaged::DepthAveragedSummary,
+        approach_dir: &Path,
+    ) -> Result<Result<Scene, NoSlice>, ScenarioError> {
         if a.status != Status::Completed {
             return Ok(Err(NoSlice::ApproachStopped(a.status)));
         }

@@ -236,6 +236,34 @@ fn in_pool<T: Send>(
     pool.install(|| work(got))
 }
 
+/// The slice of the hand-over `plan` whose run directory `dir` holds its approach: built from
+/// `approach/summary.json` and `approach/hydrographs.csv` as the run built it.
+fn hand_over_slice_again(plan: &HandOver, dir: &Path, source: &Path) -> Result<Scene, RunError> {
+    let approach = approach_dir(dir);
+    let file = approach.join("summary.json");
+    let invalid = |message: String| ScenarioError::Invalid {
+        path: source.to_path_buf(),
+        message,
+    };
+    let text = std::fs::read_to_string(&file).map_err(|e| {
+        invalid(format!(
+            "the hand-over's approach summary {}: {e}",
+            file.display()
+        ))
+    })?;
+    let summary: crate::output::depth_averaged::DepthAveragedSummary = serde_json::from_str(&text)
+        .map_err(|e| {
+            invalid(format!(
+                "the hand-over's approach summary {}: {e}",
+                file.display()
+            ))
+        })?;
+    match plan.slice.scene_after(&summary, &approach)? {
+        Ok(scene) => Ok(scene),
+        Err(no) => Err(invalid(format!("nothing to resume: {no}")).into()),
+    }
+}
+
 /// Continues the run in `options.out_dir` from its checkpoint (see [`RunOptions`]): the scene
 /// is built again from the scenario file the run started from, with the keys the run set on
 /// the command line set again, and it must resolve to the same scenario (its inputs'
@@ -248,7 +276,18 @@ pub fn resume(
 ) -> Result<RunOutcome, RunError> {
     let dir = &options.out_dir;
     let checkpoint = Checkpoint::read(dir)?;
-    let mut scene = prepare_with(&checkpoint.source_absolute, &checkpoint.overrides)?;
+    let mut scene = match prepare_model(&checkpoint.source_absolute, &checkpoint.overrides)? {
+        Prepared::Slice(scene) => *scene,
+        // The slice of a hand-over, built again from the approach the run directory holds.
+        Prepared::HandOver(plan) => hand_over_slice_again(&plan, dir, &checkpoint.source)?,
+        Prepared::DepthAveraged(_) => {
+            return Err(ScenarioError::Invalid {
+                path: checkpoint.source_absolute.clone(),
+                message: "a depth-averaged scenario: its runs take seconds and write no checkpoint; run it again".to_string(),
+            }
+            .into());
+        }
+    };
     // Named as the run named it, in the summary and the next checkpoint.
     scene.source = checkpoint.source.clone();
     let resolved = Resolved::new(&scene.scenario, origin(&scene), dir)?;
