@@ -186,8 +186,8 @@ mod tests {
         let f = fill(&x, &m, &vec![true; x.len()], &kernel, 1000.0, 0.8, None);
         assert_eq!(f.interior, 0);
         assert!(f.median.is_nan() && f.dilated_fraction == 0.0);
-        // A dilated block of 5 × 5: its interior (the 3 × 3 particles no missing neighbour is within 2h of,
-        // fewer than the 18 of one support) is measured but not judged.
+        // A dilated block of 5 × 5: its interior (the 3 × 3 particles no missing neighbour is
+        // within 2h of, fewer than the 18 of one support) is measured but not judged.
         let (x, m) = block(5, 5, dx, 1.25);
         let f = fill(&x, &m, &vec![false; x.len()], &kernel, 1000.0, 0.8, None);
         assert!(

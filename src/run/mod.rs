@@ -245,13 +245,12 @@ fn hand_over_slice_again(plan: &HandOver, dir: &Path, source: &Path) -> Result<S
         path: source.to_path_buf(),
         message,
     };
-    let text = std::fs::read_to_string(&file).map_err(|e| {
-        invalid(format!(
-            "the hand-over's approach summary {}: {e}",
-            file.display()
-        ))
-    })?;
-    let summary: crate::output::depth_averaged::DepthAveragedSummary = serde_json::from_str(&text)
+    let summary = std::fs::read_to_string(&file)
+        .map_err(|e| e.to_string())
+        .and_then(|text| {
+            crate::output::depth_averaged::DepthAveragedSummary::from_json(&text)
+                .map_err(|e| e.to_string())
+        })
         .map_err(|e| {
             invalid(format!(
                 "the hand-over's approach summary {}: {e}",
