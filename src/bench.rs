@@ -17,7 +17,7 @@ use crate::scenario::{Scenario, Scene};
 /// One measured configuration.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BenchRow {
-    /// "dam break" or "granular flume".
+    /// "dam break", "granular flume" or "granular flume (Drucker–Prager)".
     pub case: &'static str,
     /// Particles.
     pub particles: usize,
@@ -97,6 +97,15 @@ time = 1.0
 "#,
         z = 2.0 * theta.tan(),
         l = 25.0 * t * theta.cos()
+    )
+}
+
+/// [`granular_scenario`] with the elastic–perfectly-plastic material (`drucker_prager`,
+/// φ = 27°) in place of Table 1's Mohr–Coulomb, and its own numerics defaults.
+pub fn granular_drucker_prager_scenario(n: usize) -> String {
+    granular_scenario(n).replace(
+        r#"rheology = { kind = "mohr_coulomb", caps = "lachamp2002_table1" }"#,
+        r#"rheology = { kind = "drucker_prager", friction_angle = 27.0 }"#,
     )
 }
 

@@ -106,6 +106,10 @@ fn every_key() -> Vec<String> {
             "rheology = { kind = \"herschel_bulkley\", yield_stress = 100.0, consistency = 10.0 }",
         ),
         full.replace(
+            "rheology = { kind = \"mohr_coulomb\", caps = \"lachamp2002_table1\" }",
+            "rheology = { kind = \"drucker_prager\" }",
+        ),
+        full.replace(
             "mass_rate = 7.0\nthickness = 0.02",
             "hydrograph = \"hydrographs.csv\"\nstation = \"up\"\nhydrograph_start = 0.5",
         ),
@@ -154,6 +158,7 @@ fn scenario_reference_gives_every_constant_default() {
     let rheologies = [
         r#"{ kind = "mohr_coulomb", caps = "lachamp2002_table1" }"#,
         r#"{ kind = "mu_i" }"#,
+        r#"{ kind = "drucker_prager" }"#,
         r#"{ kind = "herschel_bulkley", yield_stress = 50.0, consistency = 1.0 }"#,
         r#"{ kind = "newtonian" }"#,
     ];

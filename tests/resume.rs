@@ -208,6 +208,29 @@ fn a_granular_run_stopped_twice_and_resumed_ends_as_the_run_in_one_go() {
     );
 }
 
+#[test]
+fn an_elastic_plastic_run_resumes_with_its_stress_state_to_the_same_end() {
+    // The Drucker–Prager material's deviatoric stress is a state of each particle: the
+    // checkpoint carries it, or the resumed run would start unstressed and end elsewhere.
+    let tmp = tempfile::tempdir().unwrap();
+    let granular = granular_scenario(tmp.path());
+    let text = std::fs::read_to_string(&granular).unwrap().replace(
+        "rheology = { kind = \"mohr_coulomb\", friction_angle = 27.0, cohesion = 0.0, critical_speed = 0.2, zeta_max_rest = 150.0, zeta_max_flow = 0.5 }",
+        "rheology = { kind = \"drucker_prager\", friction_angle = 27.0 }",
+    );
+    assert!(text.contains("drucker_prager"));
+    let scenario = tmp.path().join("drucker_prager.toml");
+    std::fs::write(&scenario, text).unwrap();
+    let (one_go, parts) = (tmp.path().join("one_go"), tmp.path().join("parts"));
+    let reference = whole(&scenario, &one_go, 2);
+    assert!(reference.summary.steps > 100, "a run of some length");
+    stopped(&scenario, &parts, 1, 0.13);
+    let last = continued(&parts, 2, None);
+    assert_eq!(last.summary.status.to_string(), "completed");
+    assert_same_run(&one_go, &parts);
+    assert_eq!(last.summary.steps, reference.summary.steps);
+}
+
 /// A run with keys set on the command line, its scenario named by a path relative to the
 /// working directory (as `talus run scenarios/x.toml --set …` names it), stopped twice and
 /// resumed twice: each resume sets the keys again and finds the scenario by the name the run

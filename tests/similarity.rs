@@ -357,3 +357,44 @@ fn wall_loads_spread_as_much_between_nearby_scales_as_between_decades() {
     }
     assert!(spreads(&runs)[0].1 < 0.03);
 }
+
+/// The rheology: elastic–perfectly-plastic, Drucker–Prager matched to φ (Bui et al. 2008).
+const DRUCKER_PRAGER: &str = r#"{ kind = "drucker_prager", friction_angle = 27.0 }"#;
+
+/// The scene with the Drucker–Prager material (its own numerics defaults: the measured wall
+/// gradient, no density filter) and the wall `wall_past_foot` L past the slope's foot.
+fn drucker_prager_scene(l: Real, wall_past_foot: Real) -> String {
+    let theta: Real = 35f64.to_radians();
+    let wall_s = 4.0 * l / theta.cos() + 1.0 * l;
+    let text = scene(l, DRUCKER_PRAGER).replace(
+        &format!("name = \"wall\"\ns = {wall_s}\n"),
+        &format!("name = \"wall\"\ns = {}\n", (4.0 + wall_past_foot) * l),
+    );
+    assert!(text.contains(&format!("s = {}\n", (4.0 + wall_past_foot) * l)));
+    text
+}
+
+#[test]
+fn the_elastic_plastic_material_holds_every_result_within_3_percent_over_four_decades() {
+    // The issue's acceptance, on the wall 0.5 L past the foot where the flow reaches it while
+    // still moving: runout, the deposit's length and height, the settled force, the impulse,
+    // the peak force and k_peak, each within 3 % over L = 0.05 to 50 m. Measured: 0.00, 0.11,
+    // 0.00, 0.01, 0.01, 0.00 and 0.00 % (with a = 0.01 in place of the material's 0.1: 0.00,
+    // 0.72, 0.45, 0.40, 0.36, 0.71, 0.48 %). Nothing in the model carries a scale: the
+    // stiffness is G = 0.4 ρ₀ c² with c ∝ √L, the yield stress P sin φ, the bed Coulomb's.
+    let runs: Vec<Dimensionless> = SCALES
+        .iter()
+        .map(|&l| run_scene_at(l, &drucker_prager_scene(l, 0.5)))
+        .collect();
+    for (l, r) in SCALES.iter().zip(&runs) {
+        eprintln!("L = {l} m: {r:?}");
+    }
+    for (name, spread) in spreads(&runs) {
+        eprintln!("{name}: spread {:.2} %", 100.0 * spread);
+        assert!(
+            spread.is_finite() && spread < 0.03,
+            "{name} differs by {:.1} % over the four scales: {runs:?}",
+            100.0 * spread
+        );
+    }
+}

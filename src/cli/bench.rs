@@ -14,6 +14,8 @@ pub enum BenchCase {
     /// A block of glass beads on the paper's 30° flume, Table 1 rheology,
     /// frictionless bed.
     Granular,
+    /// The same block, elastic–perfectly-plastic (Drucker–Prager, φ = 27°).
+    GranularDruckerPrager,
     /// The depth-averaged model on the shipped avaAlr and avaWog paths, from release to rest
     /// (`--sizes`: particles over the release, e.g. 400; `--steps` and `--flow-time` unused).
     DepthAveraged,
@@ -25,6 +27,7 @@ impl BenchCase {
         match self {
             Self::DamBreak => "dam break",
             Self::Granular => "granular flume",
+            Self::GranularDruckerPrager => "granular flume (Drucker–Prager)",
             Self::DepthAveraged => "depth-averaged",
         }
     }
@@ -34,6 +37,7 @@ impl BenchCase {
         match self {
             Self::DamBreak => talus::bench::dam_break_scenario(n),
             Self::Granular => talus::bench::granular_scenario(n),
+            Self::GranularDruckerPrager => talus::bench::granular_drucker_prager_scenario(n),
             Self::DepthAveraged => String::new(),
         }
     }

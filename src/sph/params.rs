@@ -38,9 +38,12 @@ pub struct Numerics {
     /// The wall force. Default `virtual_lattice`.
     #[serde(default)]
     pub wall_force: WallForce,
-    /// How the virtual lattice continues the pressure along a wall. Default `hydrostatic`.
-    #[serde(default)]
-    pub wall_pressure_along: WallPressureAlong,
+    /// How the virtual lattice continues the pressure along a wall. Default `hydrostatic`;
+    /// `measured` for an elastic–plastic material (`drucker_prager`), whose block slides on its
+    /// bed as a block and feels the hydrostatic increment's push uphill all along it
+    /// ([`Numerics::resolve_for`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_pressure_along: Option<WallPressureAlong>,
     /// Optional Lennard-Jones repulsion of Eq. 16 added to the wall force (Monaghan 1994).
     /// Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -61,9 +64,11 @@ pub struct Numerics {
     pub gradient_correction: bool,
     /// Every this many steps, density is re-initialised by a Shepard-normalised kernel sum
     /// (Colagrossi & Landrini 2003), removing the drift of the continuity equation at free
-    /// surfaces and in stretching flows; 0 never does. Default 20.
-    #[serde(default = "default_filter")]
-    pub density_filter_interval: u32,
+    /// surfaces and in stretching flows; 0 never does. Default 20; 0 for an elastic–plastic
+    /// material (`drucker_prager`), which the filter's pressure jumps keep shaking where
+    /// nothing but the artificial viscosity damps them ([`Numerics::resolve_for`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density_filter_interval: Option<u32>,
     /// The guard of last resort: a particle that ends a step behind a wall, or closer to it than
     /// this fraction of Δx, is put back at that distance and loses its velocity into the wall;
     /// each time is counted. Default 0.1.
@@ -96,9 +101,11 @@ fn default_guard() -> Real {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ArtificialViscosity {
-    /// Linear coefficient a (dimensionless). Default 0.01 (the paper, after Monaghan 1994).
-    #[serde(default = "default_alpha")]
-    pub alpha: Real,
+    /// Linear coefficient a (dimensionless). Default 0.01 (the paper, after Monaghan 1994);
+    /// 0.1 for an elastic–plastic material (`drucker_prager`), whose elastic ringing nothing
+    /// else damps ([`Numerics::resolve_for`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<Real>,
     /// Quadratic coefficient b (dimensionless). Default 0.
     #[serde(default)]
     pub beta: Real,
@@ -110,6 +117,16 @@ pub struct ArtificialViscosity {
 fn default_alpha() -> Real {
     0.01
 }
+
+/// The linear coefficient a of an elastic–plastic material.
+const ELASTIC_PLASTIC_ALPHA: Real = 0.1;
+
+impl ArtificialViscosity {
+    /// The linear coefficient a: as given or resolved, else the default 0.01.
+    pub fn alpha(&self) -> Real {
+        self.alpha.unwrap_or_else(default_alpha)
+    }
+}
 fn default_eta() -> Real {
     0.1
 }
@@ -117,7 +134,7 @@ fn default_eta() -> Real {
 impl Default for ArtificialViscosity {
     fn default() -> Self {
         Self {
-            alpha: default_alpha(),
+            alpha: None,
             beta: 0.0,
             eta_factor: default_eta(),
         }
@@ -226,13 +243,42 @@ impl Numerics {
             artificial_viscosity: ArtificialViscosity::default(),
             gravity: default_gravity(),
             wall_force: WallForce::default(),
-            wall_pressure_along: WallPressureAlong::default(),
+            wall_pressure_along: None,
             wall_repulsion: None,
             tension: false,
             gradient_correction: false,
-            density_filter_interval: default_filter(),
+            density_filter_interval: None,
             guard_distance: default_guard(),
         }
+    }
+
+    /// Fills in the defaults that depend on the material: an elastic–plastic one (`plastic`)
+    /// gets `wall_pressure_along = "measured"`, `density_filter_interval = 0` and
+    /// `artificial_viscosity.alpha = 0.1`, every other `"hydrostatic"`, 20 and 0.01. A value
+    /// given is kept.
+    pub fn resolve_for(&mut self, plastic: bool) {
+        self.artificial_viscosity.alpha.get_or_insert(if plastic {
+            ELASTIC_PLASTIC_ALPHA
+        } else {
+            default_alpha()
+        });
+        self.wall_pressure_along.get_or_insert(if plastic {
+            WallPressureAlong::Measured
+        } else {
+            WallPressureAlong::Hydrostatic
+        });
+        self.density_filter_interval
+            .get_or_insert(if plastic { 0 } else { default_filter() });
+    }
+
+    /// The wall's pressure along it: as given or resolved, else the default `hydrostatic`.
+    pub fn wall_pressure_along(&self) -> WallPressureAlong {
+        self.wall_pressure_along.unwrap_or_default()
+    }
+
+    /// The density filter's interval: as given or resolved, else the default 20.
+    pub fn density_filter_interval(&self) -> u32 {
+        self.density_filter_interval.unwrap_or_else(default_filter)
     }
 
     /// Smoothing length h (m).
@@ -273,7 +319,7 @@ impl Numerics {
         }
         let av = &self.artificial_viscosity;
         for (key, v) in [
-            ("alpha", av.alpha),
+            ("alpha", av.alpha()),
             ("beta", av.beta),
             ("eta_factor", av.eta_factor),
         ] {

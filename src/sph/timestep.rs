@@ -24,9 +24,21 @@ impl TimeStepLimits {
     /// The limits for the largest speed (m/s), acceleration (m/s²) and kinematic viscosity
     /// ζ/ρ (m²/s) over the particles.
     pub fn new(n: &Numerics, max_speed: Real, max_acc: Real, max_nu: Real) -> Self {
+        Self::with_wave_speed(n, n.sound_speed, max_speed, max_acc, max_nu)
+    }
+
+    /// [`TimeStepLimits::new`] with the acoustic limit at the fastest wave speed `wave` (m/s)
+    /// in place of the sound speed: an elastic–plastic material's longitudinal wave is faster.
+    pub fn with_wave_speed(
+        n: &Numerics,
+        wave: Real,
+        max_speed: Real,
+        max_acc: Real,
+        max_nu: Real,
+    ) -> Self {
         let h = n.h();
         Self {
-            acoustic: n.cfl * h / (n.sound_speed + max_speed),
+            acoustic: n.cfl * h / (wave + max_speed),
             force: if max_acc > 0.0 {
                 n.force_factor * (h / max_acc).sqrt()
             } else {

@@ -133,6 +133,11 @@ impl Scene {
             .slice_rheology()
             .map_err(|m| src.invalid(m))?
             .clone();
+        // The numerics defaults that depend on the material, filled into the scenario so that
+        // its resolved copy says what ran.
+        let mut numerics = numerics;
+        numerics.resolve_for(rheology.is_elastic_plastic());
+        scenario.numerics = Some(numerics.clone());
         let (dx, h) = (numerics.dx, numerics.h());
         let support = 2.0 * h;
         // Sizes and placements checked before anything is allocated.

@@ -58,6 +58,7 @@ pub(super) fn build(
         let angle = *c.wall_friction_angle.get_or_insert(match rheology {
             RheologyConfig::MohrCoulomb(m) => m.friction_angle,
             RheologyConfig::MuI(m) => m.static_angle,
+            RheologyConfig::DruckerPrager(m) => m.friction_angle,
             _ => 20.0,
         });
         solver.set_side_walls(c.width, deg(angle).tan());

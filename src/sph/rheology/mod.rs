@@ -1,16 +1,19 @@
 //! Rheologies: how a particle's apparent viscosity ζ follows from its local state.
 //!
-//! Every rheology is an apparent-viscosity model behind the [`Rheology`] trait: the solver
-//! computes the strain rate, asks for ζ, and forms the deviatoric stress
-//! τ = 2ζ (ε̇ − ½ tr(ε̇) I) of Lachamp et al. (2002), Eq. 10. A new rheology (μ(I),
-//! Herschel–Bulkley) is a new file implementing the trait, plus a variant of
-//! [`RheologyConfig`].
+//! Every rheology but one is an apparent-viscosity model behind the [`Rheology`] trait: the
+//! solver computes the strain rate, asks for ζ, and forms the deviatoric stress
+//! τ = 2ζ (ε̇ − ½ tr(ε̇) I) of Lachamp et al. (2002), Eq. 10. The elastic–perfectly-plastic
+//! [`DruckerPrager`] instead carries its deviatoric stress as a state of each particle and
+//! hands the solver its [`Plasticity`]. A new rheology is a new file implementing the trait,
+//! plus a variant of [`RheologyConfig`].
 
+mod drucker_prager;
 mod herschel_bulkley;
 mod mohr_coulomb;
 mod mu_i;
 mod newtonian;
 
+pub use drucker_prager::DruckerPrager;
 pub use herschel_bulkley::HerschelBulkley;
 pub use mohr_coulomb::{Caps, MohrCoulomb, MohrCoulombCaps, MohrCoulombLaw};
 pub use mu_i::MuI;
@@ -49,7 +52,19 @@ pub struct FlowScale {
     pub gravity: Real,
 }
 
-/// An apparent-viscosity rheology.
+/// The elastic–perfectly-plastic law of a rheology whose deviatoric stress is a particle
+/// state ([`DruckerPrager`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plasticity {
+    /// sin φ of the yield surface R = (P + σₐ) sin φ.
+    pub sin_phi: Real,
+    /// Cohesion σₐ (Pa).
+    pub cohesion: Real,
+    /// G/(ρ₀ c²), the shear modulus over the equation of state's areal bulk modulus: 1 − 2ν.
+    pub shear_modulus_ratio: Real,
+}
+
+/// An apparent-viscosity rheology, or an elastic–plastic one ([`Rheology::plasticity`]).
 pub trait Rheology: Send + Sync + std::fmt::Debug {
     /// Short name for outputs.
     fn name(&self) -> &'static str;
@@ -57,9 +72,15 @@ pub trait Rheology: Send + Sync + std::fmt::Debug {
     fn apparent_viscosity(&self, state: &LocalState) -> Real;
     /// The largest ζ the model can return (Pa·s): it bounds the viscous time step.
     fn max_viscosity(&self) -> Real;
-    /// True when ζ is always zero: the solver then skips the strain-rate pass.
+    /// True when ζ is always zero and there is no elastic–plastic stress: the solver then skips
+    /// the strain-rate pass.
     fn is_inviscid(&self) -> bool {
-        self.max_viscosity() == 0.0
+        self.max_viscosity() == 0.0 && self.plasticity().is_none()
+    }
+    /// The elastic–plastic law, for a rheology whose deviatoric stress is a particle state
+    /// rather than 2ζ ε̇′; `None` (the default) for an apparent-viscosity rheology.
+    fn plasticity(&self) -> Option<Plasticity> {
+        None
     }
 }
 
@@ -74,6 +95,9 @@ pub enum RheologyConfig {
     MuI(MuI),
     /// Herschel–Bulkley viscoplastic fluid (Bingham for n = 1), for muddy debris flows.
     HerschelBulkley(HerschelBulkley),
+    /// Elastic–perfectly-plastic with a Drucker–Prager surface matched to φ (Bui, Fukagawa,
+    /// Sako & Ohno 2008).
+    DruckerPrager(DruckerPrager),
     /// A Newtonian fluid of constant viscosity; `viscosity = 0` is the inviscid limit (only the
     /// artificial viscosity acts), used for verification.
     Newtonian(Newtonian),
@@ -93,6 +117,7 @@ impl RheologyConfig {
             }
             Self::MuI(m) => Box::new(m.clone()),
             Self::HerschelBulkley(m) => Box::new(m.clone()),
+            Self::DruckerPrager(m) => Box::new(m.clone()),
             Self::Newtonian(n) => Box::new(n.clone()),
         })
     }
@@ -102,7 +127,10 @@ impl RheologyConfig {
     pub fn fill_from_scale(&mut self, scale: &FlowScale) -> Option<MohrCoulombCaps> {
         match self {
             Self::MohrCoulomb(m) => m.fill_caps(scale),
-            Self::MuI(_) | Self::HerschelBulkley(_) | Self::Newtonian(_) => None,
+            Self::MuI(_)
+            | Self::HerschelBulkley(_)
+            | Self::DruckerPrager(_)
+            | Self::Newtonian(_) => None,
         }
     }
 
@@ -111,8 +139,17 @@ impl RheologyConfig {
     pub fn critical_speed(&self) -> Option<Real> {
         match self {
             Self::MohrCoulomb(m) => m.resolved_caps(None).map(|c| c.critical_speed),
-            Self::MuI(_) | Self::HerschelBulkley(_) | Self::Newtonian(_) => None,
+            Self::MuI(_)
+            | Self::HerschelBulkley(_)
+            | Self::DruckerPrager(_)
+            | Self::Newtonian(_) => None,
         }
+    }
+
+    /// Whether the model is elastic–plastic (its deviatoric stress a particle state), which
+    /// sets some numerics defaults ([`crate::sph::Numerics::resolve_for`]).
+    pub fn is_elastic_plastic(&self) -> bool {
+        matches!(self, Self::DruckerPrager(_))
     }
 
     /// Checks every parameter; the error names the key.
@@ -121,6 +158,7 @@ impl RheologyConfig {
             Self::MohrCoulomb(m) => m.validate(),
             Self::MuI(m) => m.validate(),
             Self::HerschelBulkley(m) => m.validate(),
+            Self::DruckerPrager(m) => m.validate(),
             Self::Newtonian(n) => n.validate(),
         }
     }

@@ -151,7 +151,7 @@ impl Solver {
     pub(super) fn check_step(&self, limits: &TimeStepLimits) -> Result<(), SolverError> {
         let dt = limits.dt();
         if dt.is_nan() || dt < self.smallest_step {
-            let max_speed = limits_speed(&self.numerics, limits);
+            let max_speed = limits_speed(&self.numerics, self.wave_speed, limits);
             return Err(SolverError::StepCollapsed {
                 step: self.steps,
                 time: self.time,
@@ -303,10 +303,14 @@ impl Solver {
         retain(&mut self.sigma_over_rho2, &keep);
         retain(&mut self.minus_p_over_rho2, &keep);
         retain(&mut self.rates, &keep);
+        if self.plastic.is_some() {
+            retain(&mut self.deviatoric, &keep);
+        }
     }
 }
 
-/// The largest speed (m/s) behind the acoustic limit C h/(c + |u|max).
-fn limits_speed(n: &Numerics, limits: &TimeStepLimits) -> Real {
-    (n.cfl * n.h() / limits.acoustic - n.sound_speed).max(0.0)
+/// The largest speed (m/s) behind the acoustic limit C h/(c + |u|max), c the wave speed
+/// `wave` (m/s).
+fn limits_speed(n: &Numerics, wave: Real, limits: &TimeStepLimits) -> Real {
+    (n.cfl * n.h() / limits.acoustic - wave).max(0.0)
 }

@@ -31,6 +31,25 @@ impl Solver {
             .for_each(|(rho, r)| *rho = (*rho + dt * r.drho).max(floor));
     }
 
+    /// s ← the return onto the yield surface of s + Δt ṡ at the new pressure, for an
+    /// elastic–plastic material ([`crate::sph::rheology::Plasticity::advance`]); the stress state pass 2 reads.
+    /// Nothing for an apparent-viscosity rheology.
+    pub(super) fn advance_deviatoric(&mut self, dt: Real) {
+        let Some((law, _)) = self.plastic else {
+            return;
+        };
+        let (rates, pressure) = (&self.deviatoric_rate, &self.pressure);
+        self.deviatoric
+            .par_iter_mut()
+            .with_min_len(MIN_CHUNK)
+            .zip(self.stress.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (s, stress))| {
+                *s = law.advance(*s, rates[i], dt, pressure[i]);
+                (stress.tau_xx, stress.tau_xz) = (s[0], s[1]);
+            });
+    }
+
     /// [`Solver::advance_density`], then P and σ/ρ² from the new ρ
     /// ([`Solver::update_pressure`], [`Solver::update_stress_over_rho2`]), in one pass.
     pub(super) fn advance_density_and_stress(&mut self, dt: Real) {

@@ -75,7 +75,7 @@ impl Solver {
         let c = self.numerics.sound_speed;
         let av = self.numerics.artificial_viscosity;
         let eta2 = (av.eta_factor * h).powi(2);
-        let (minus_ac, beta_h) = (-av.alpha * c, av.beta * h);
+        let (minus_ac, beta_h) = (-av.alpha() * c, av.beta * h);
         self.rates
             .par_iter_mut()
             .with_min_len(MIN_CHUNK)

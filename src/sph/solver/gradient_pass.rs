@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::{MIN_CHUNK, Rates, Solver};
 use crate::math::{Real, Vec2};
-use crate::sph::rheology::{LocalState, Rheology};
+use crate::sph::rheology::{LocalState, Plasticity, Rheology};
 
 /// Per-particle stress state from pass 1.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -70,7 +70,10 @@ impl Solver {
         let n = self.particles.len();
         self.stress.resize(n, Stress::default());
         self.rates.resize(n, Rates::default());
+        // Written only for an elastic–plastic material, but zipped with the others always.
+        self.deviatoric_rate.resize(n, [0.0; 2]);
         let (cells, particles, pressure) = (&self.cells, &self.particles, &self.pressure);
+        let (plastic, deviatoric) = (self.plastic, &self.deviatoric);
         let grad_table = &self.grad_table;
         let (wall_model, contacts) = (&self.wall_model, &self.wall_contacts);
         let rheology = self.rheology.as_ref();
@@ -81,8 +84,9 @@ impl Solver {
             .par_iter_mut()
             .with_min_len(MIN_CHUNK)
             .zip(self.rates.par_iter_mut())
+            .zip(self.deviatoric_rate.par_iter_mut())
             .enumerate()
-            .map(|(i, (stress, rates))| {
+            .map(|(i, ((stress, rates), rate))| {
                 let (ui, rhoi) = (particles.u[i], particles.rho[i]);
                 let mut drho = 0.0;
                 let mut count = 0u32;
@@ -123,7 +127,19 @@ impl Solver {
                     if correct {
                         g = corrected_gradient(g, (mxx, mxz, mzx, mzz));
                     }
-                    *stress = stress_from_gradient(g, rheology, pressure[i], ui, rhoi, nu_cap);
+                    if let Some((_, two_g)) = plastic {
+                        // The stress is the particle's state; pass 1 gives its Jaumann rate.
+                        let s = deviatoric[i];
+                        *rate = Plasticity::rate(two_g, s, g);
+                        *stress = Stress {
+                            zeta: 0.0,
+                            shear_rate: shear_rate(g),
+                            tau_xx: s[0],
+                            tau_xz: s[1],
+                        };
+                    } else {
+                        *stress = stress_from_gradient(g, rheology, pressure[i], ui, rhoi, nu_cap);
+                    }
                 }
                 // The time-step limit's ν and the capped count (zero for an inviscid material).
                 let nu = stress.zeta / rhoi;
@@ -157,6 +173,14 @@ fn corrected_gradient(g: Gradient, m: Gradient) -> Gradient {
     }
 }
 
+/// |ε̇₁ − ε̇₂| = √((ε̇xx − ε̇zz)² + 4 ε̇xz²) of the velocity gradient `g`, ε̇ = ½(∇u + ∇uᵀ).
+#[inline(always)]
+fn shear_rate(g: Gradient) -> Real {
+    let (gxx, gxz, gzx, gzz) = g;
+    let exz = 0.5 * (gxz + gzx);
+    ((gxx - gzz).powi(2) + 4.0 * exz * exz).sqrt()
+}
+
 /// ε̇ → ζ → τ of a particle with velocity gradient `g`, pressure `pressure`, velocity `ui` and
 /// density `rhoi`, with ζ capped at ρ ν_cap.
 #[inline(always)]
@@ -169,9 +193,8 @@ fn stress_from_gradient(
     nu_cap: Real,
 ) -> Stress {
     let (gxx, gxz, gzx, gzz) = g;
-    // ε̇ = ½(∇u + ∇uᵀ); |ε̇₁ − ε̇₂| = √((ε̇xx − ε̇zz)² + 4 ε̇xz²)
     let exz = 0.5 * (gxz + gzx);
-    let shear_rate = ((gxx - gzz).powi(2) + 4.0 * exz * exz).sqrt();
+    let shear_rate = shear_rate(g);
     let zeta = rheology
         .apparent_viscosity(&LocalState {
             pressure,

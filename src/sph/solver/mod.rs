@@ -33,7 +33,7 @@ use crate::sph::kernel::{CubicSpline, GradientTable};
 use crate::sph::neighbours::CellList;
 use crate::sph::params::{GuardLimits, Numerics};
 use crate::sph::particles::{Particles, PermuteScratch};
-use crate::sph::rheology::Rheology;
+use crate::sph::rheology::{Plasticity, Rheology};
 use crate::sph::timestep::TimeStepLimits;
 use crate::terrain::walls::{BedFriction, Walls};
 
@@ -159,6 +159,17 @@ pub struct Solver {
     side_walls: Option<(Real, Real)>,
     /// Smallest admissible step (s): below it the state has blown up and the step fails.
     smallest_step: Real,
+    /// The elastic–plastic law and its 2G (Pa), for a rheology whose deviatoric stress is a
+    /// particle state.
+    plastic: Option<(Plasticity, Real)>,
+    /// That state: the deviatoric stress (sxx = −szz, sxz) of each particle (Pa), in particle
+    /// order; empty for an apparent-viscosity rheology.
+    deviatoric: Vec<[Real; 2]>,
+    /// Its Jaumann rate from pass 1 (Pa/s); the reordering's buffer between steps.
+    deviatoric_rate: Vec<[Real; 2]>,
+    /// The fastest wave (m/s), for the acoustic limit: c, or the longitudinal elastic wave
+    /// √((K + G)/ρ₀) = c √(1 + G/K) of an elastic–plastic material.
+    wave_speed: Real,
 }
 
 impl Solver {
@@ -172,19 +183,27 @@ impl Solver {
         domain: Domain,
         particles: Particles,
     ) -> Self {
+        let mut numerics = numerics;
+        numerics.resolve_for(rheology.plasticity().is_some());
         let kernel = CubicSpline::new(numerics.h());
         let wall_model = WallModel {
             force: numerics.wall_force,
-            along: numerics.wall_pressure_along,
+            along: numerics.wall_pressure_along(),
             repulsion: numerics.wall_repulsion,
             dx: numerics.dx,
             hydrostatic_scale: numerics.gravity.max(1e-12) * 0.5 * numerics.dx,
-            alpha: numerics.artificial_viscosity.alpha,
+            alpha: numerics.artificial_viscosity.alpha(),
             c: numerics.sound_speed,
             h: numerics.h(),
             eta2: (numerics.artificial_viscosity.eta_factor * numerics.h()).powi(2),
         };
         let last_max_acc = numerics.gravity;
+        let plastic = rheology.plasticity().map(|p| {
+            let two_g = 2.0 * p.shear_modulus_ratio * rho0 * numerics.sound_speed.powi(2);
+            (p, two_g)
+        });
+        let wave_speed = numerics.sound_speed
+            * plastic.map_or(1.0, |(p, _)| (1.0 + p.shear_modulus_ratio).sqrt());
         let wall_friction = walls.owners.iter().map(|o| o.friction).collect();
         let mut particles = particles;
         particles.shrink_to_fit();
@@ -227,6 +246,10 @@ impl Solver {
             period: None,
             side_walls: None,
             smallest_step: 0.0,
+            plastic,
+            deviatoric: Vec::new(),
+            deviatoric_rate: Vec::new(),
+            wave_speed,
         };
         solver.smallest_step = solver.guards.min_step_ratio * solver.initial_limits().dt();
         solver
@@ -370,6 +393,18 @@ impl Solver {
             + self.cells.heap_bytes()
             + self.scratch.heap_bytes()
             + self.scratch_real.capacity() * 8
+            + (self.deviatoric.capacity() + self.deviatoric_rate.capacity()) * 16
+    }
+
+    /// The deviatoric stress state (sxx = −szz, sxz) of each particle (Pa), in particle order,
+    /// for an elastic–plastic rheology; empty for an apparent-viscosity one.
+    pub fn deviatoric_stress(&self) -> &[[Real; 2]] {
+        &self.deviatoric
+    }
+
+    /// The fastest wave speed the acoustic limit is taken at (m/s).
+    pub fn wave_speed(&self) -> Real {
+        self.wave_speed
     }
 
     /// Evaluates stress and rates for the current state without advancing it (the particle
@@ -418,14 +453,24 @@ impl Solver {
         self.nu_cap = self.viscosity_cap(max_speed, self.last_max_acc);
         let pass = self.pass_density_and_stress();
         self.counts.viscosity_capped += pass.capped;
-        let limits = TimeStepLimits::new(&self.numerics, max_speed, self.last_max_acc, pass.max_nu);
+        let limits = TimeStepLimits::with_wave_speed(
+            &self.numerics,
+            self.wave_speed,
+            max_speed,
+            self.last_max_acc,
+            pass.max_nu,
+        );
         self.check_step(&limits)?;
         let dt = limits.dt().min(dt_max);
-        let every = self.numerics.density_filter_interval as u64;
-        if every > 0 && (self.steps + 1).is_multiple_of(every) {
+        let every = self.numerics.density_filter_interval() as u64;
+        let filter = every > 0 && (self.steps + 1).is_multiple_of(every);
+        if filter || self.plastic.is_some() {
             self.advance_density(dt);
-            self.filter_density();
+            if filter {
+                self.filter_density();
+            }
             self.update_pressure();
+            self.advance_deviatoric(dt);
             self.update_stress_over_rho2();
         } else {
             self.advance_density_and_stress(dt);

@@ -23,6 +23,10 @@ pub struct SolverState {
     last: Option<[Real; 4]>,
     last_max_acc: Real,
     inflow_newest: Option<Real>,
+    /// An elastic–plastic material's deviatoric stress (sxx, sxz) of each particle (Pa), in
+    /// the particles' order; empty otherwise. Always written: postcard is not
+    /// self-describing, so a field skipped when empty could not be read back.
+    deviatoric: Vec<[Real; 2]>,
 }
 
 impl SolverState {
@@ -38,6 +42,14 @@ pub enum RestoreError {
     /// The particle arrays do not make one cloud.
     #[error("the particle arrays differ in length or hold an id past the next one")]
     Particles,
+    /// An elastic–plastic material's stress state does not hold one entry per particle.
+    #[error("the state holds {held} deviatoric stresses for {particles} particles")]
+    Deviatoric {
+        /// Entries held.
+        held: usize,
+        /// Particles.
+        particles: usize,
+    },
     /// The state has an inlet and the solver none, or the other way round.
     #[error("the state {state} an inlet and the scene {scene}")]
     Inflow {
@@ -61,6 +73,14 @@ impl Solver {
                 .map(|r| [r.dt, r.limits.acoustic, r.limits.force, r.limits.viscous]),
             last_max_acc: self.last_max_acc,
             inflow_newest: self.inflow.as_ref().map(|f| f.newest()),
+            // One entry per particle: those the inlet placed after the last sort unstressed.
+            deviatoric: if self.plastic.is_some() {
+                let mut d = self.deviatoric.clone();
+                d.resize(self.particles.len(), [0.0; 2]);
+                d
+            } else {
+                Vec::new()
+            },
         }
     }
 
@@ -69,6 +89,13 @@ impl Solver {
     pub fn restore(&mut self, state: SolverState) -> Result<(), RestoreError> {
         if !state.particles.is_consistent() {
             return Err(RestoreError::Particles);
+        }
+        let stressed = self.plastic.is_some() && !state.particles.is_empty();
+        if stressed && state.deviatoric.len() != state.particles.len() {
+            return Err(RestoreError::Deviatoric {
+                held: state.deviatoric.len(),
+                particles: state.particles.len(),
+            });
         }
         match (self.inflow.as_mut(), state.inflow_newest) {
             (Some(f), Some(newest)) => f.set_newest(newest),
@@ -99,6 +126,7 @@ impl Solver {
             },
         });
         self.last_max_acc = state.last_max_acc;
+        self.deviatoric = state.deviatoric;
         // A hydrograph's inlet moves at the speed of the time it is at.
         if let Some(f) = self.inflow.as_mut() {
             f.set_time(self.time);

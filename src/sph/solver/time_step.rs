@@ -14,7 +14,13 @@ impl Solver {
     pub fn initial_limits(&self) -> TimeStepLimits {
         let nu = self.rheology.max_viscosity() / self.eos.rho0;
         let nu_cap = self.viscosity_cap(0.0, self.numerics.gravity);
-        TimeStepLimits::new(&self.numerics, 0.0, self.numerics.gravity, nu.min(nu_cap))
+        TimeStepLimits::with_wave_speed(
+            &self.numerics,
+            self.wave_speed,
+            0.0,
+            self.numerics.gravity,
+            nu.min(nu_cap),
+        )
     }
 
     /// The largest kinematic viscosity ζ/ρ (m²/s) the last step allowed: C h²/Δtₐ with Δtₐ
@@ -32,7 +38,13 @@ impl Solver {
         match self.numerics.viscous_step {
             ViscousStep::LimitStep => Real::INFINITY,
             ViscousStep::CapViscosity => {
-                let l = TimeStepLimits::new(&self.numerics, max_speed, max_acc, 0.0);
+                let l = TimeStepLimits::with_wave_speed(
+                    &self.numerics,
+                    self.wave_speed,
+                    max_speed,
+                    max_acc,
+                    0.0,
+                );
                 let h = self.numerics.h();
                 self.numerics.viscous_factor * h * h / l.acoustic.min(l.force)
             }

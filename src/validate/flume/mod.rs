@@ -85,6 +85,10 @@ enum FlumeModel {
     /// P = P₀ + c²(ρ − ρ₀) with P₀ = 0 and no clamp, so that a sheared, dilating particle
     /// arrangement is pulled back together; the yield stress still counts tension as zero.
     MohrCoulombTension,
+    /// The elastic–perfectly-plastic material (Drucker–Prager matched to φ = 27°) on the
+    /// Coulomb bed, with its own numerics defaults: the candidate granular default at every
+    /// scale.
+    DruckerPragerCoulombBed,
 }
 
 impl FlumeModel {
@@ -96,6 +100,7 @@ impl FlumeModel {
             Self::MohrCoulombSideWalls => "mc_coulomb_bed_side_walls",
             Self::MuISideWalls => "mu_i_side_walls",
             Self::MohrCoulombTension => "mc_coulomb_bed_tension",
+            Self::DruckerPragerCoulombBed => "dp_coulomb_bed",
         }
     }
 
@@ -104,7 +109,7 @@ impl FlumeModel {
     /// weir, 1.6 m down the bed, after about 4 s.
     fn window(self) -> [Real; 2] {
         match self {
-            Self::MohrCoulombTension => TENSION_WINDOW,
+            Self::MohrCoulombTension | Self::DruckerPragerCoulombBed => TENSION_WINDOW,
             _ => FLUME_WINDOW,
         }
     }
@@ -133,6 +138,7 @@ impl FlumeModel {
             Self::MohrCoulombSideWalls => "Coulomb bed, side walls",
             Self::MuISideWalls => "μ(I), side walls",
             Self::MohrCoulombTension => "Coulomb bed, with the EOS's tension",
+            Self::DruckerPragerCoulombBed => "Drucker–Prager, Coulomb bed",
         }
     }
 
@@ -147,6 +153,9 @@ impl FlumeModel {
             Self::MuISideWalls => "μ(I), Coulomb bed δ = 27°, side walls W = 5 cm",
             Self::MohrCoulombTension => {
                 "paper's Mohr–Coulomb, Coulomb bed δ = 27°, with the EOS's tension (Eq. 15 unclamped; the yield counts tension as zero)"
+            }
+            Self::DruckerPragerCoulombBed => {
+                "elastic–plastic Drucker–Prager φ = 27° (its numerics defaults: measured wall gradient, no density filter, a = 0.1), Coulomb bed δ = 27°"
             }
         }
         .to_string()
@@ -196,8 +205,8 @@ const FLUME_WINDOW: [Real; 2] = [2.0, 2.5];
 /// 2–2.5 s it passed 80–93 % of it and 29° read 0.4 % shallower than 30°; over 3.5–4 s (29°
 /// and 30°, measured) 93–95 %, 3.02 against 2.85 mm.
 const SLOPES_WINDOW: [Real; 2] = [3.5, 4.0];
-/// The window of the flume with the EOS's tension (`FlumeModel::window`), at the end of a 5 s
-/// run (s).
+/// The window of the flume with the EOS's tension and of the elastic–plastic material
+/// (`FlumeModel::window`), at the end of a 5 s run (s).
 const TENSION_WINDOW: [Real; 2] = [4.5, 5.0];
 
 /// The founding paper's flume (2 m, fed at 0.35 kg/s over 5 cm) at `slope`, with a weir of
@@ -215,6 +224,9 @@ fn flume(
     let (length, drop) = (2.0 * theta.cos(), 2.0 * theta.sin());
     let rheology = match model {
         FlumeModel::MuISideWalls => "{ kind = \"mu_i\" }".to_string(),
+        FlumeModel::DruckerPragerCoulombBed => {
+            "{ kind = \"drucker_prager\", friction_angle = 27.0 }".to_string()
+        }
         _ => "{ kind = \"mohr_coulomb\", friction_angle = 27.0, cohesion = 0.0, critical_speed = 0.2, zeta_max_rest = 150.0, zeta_max_flow = 0.5 }".to_string(),
     };
     let bed = match model {

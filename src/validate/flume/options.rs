@@ -8,12 +8,13 @@ use crate::math::Real;
 use crate::output::summary::Assessment;
 
 /// The options compared, in the table's order.
-const MODELS: [FlumeModel; 5] = [
+const MODELS: [FlumeModel; 6] = [
     FlumeModel::MohrCoulombFrictionless,
     FlumeModel::MohrCoulombCoulombBed,
     FlumeModel::MohrCoulombSideWalls,
     FlumeModel::MuISideWalls,
     FlumeModel::MohrCoulombTension,
+    FlumeModel::DruckerPragerCoulombBed,
 ];
 
 /// What the paper reports of its 1 cm weir, every row's reference.

@@ -14,10 +14,11 @@ use crate::output::plot::{Chart, Series};
 const SLOPES: [Real; 5] = [29.0, 30.0, 31.0, 32.0, 33.0];
 
 /// The models compared, each with the window its rows are read over: the paper's model with
-/// a Coulomb bed, without and with the EOS's tension.
-const MODELS: [(FlumeModel, [Real; 2]); 2] = [
+/// a Coulomb bed, without and with the EOS's tension, and the elastic–plastic material.
+const MODELS: [(FlumeModel, [Real; 2]); 3] = [
     (FlumeModel::MohrCoulombCoulombBed, SLOPES_WINDOW),
     (FlumeModel::MohrCoulombTension, TENSION_WINDOW),
+    (FlumeModel::DruckerPragerCoulombBed, TENSION_WINDOW),
 ];
 
 /// A slope's flow at the station: (slope, depth at rest density, mean speed along the bed).

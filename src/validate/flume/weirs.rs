@@ -10,10 +10,11 @@ use crate::output::plot::{Chart, Series};
 /// The weirs' heights h_obs (m).
 const HEIGHTS: [Real; 5] = [0.005, 0.01, 0.015, 0.02, 0.03];
 
-/// The models compared: the slow runs with tension first, so that the two jobs end together;
-/// the headline model's runs keep their names.
-const MODELS: [FlumeModel; 2] = [
+/// The models compared: the slow runs (with tension, and the elastic–plastic material) first,
+/// so that the two jobs end together; the headline model's runs keep their names.
+const MODELS: [FlumeModel; 3] = [
     FlumeModel::MohrCoulombTension,
+    FlumeModel::DruckerPragerCoulombBed,
     FlumeModel::MohrCoulombCoulombBed,
 ];
 
