@@ -1,6 +1,6 @@
 //! The elastic–perfectly-plastic granular material (`kind = "drucker_prager"`, Bui, Fukagawa,
 //! Sako & Ohno 2008): a block stays where Coulomb says it stays, at rest and not creeping, and
-//! slides as a block where it slides.
+//! slides as a block where it slides; a heap fed slowly stands at φ.
 
 mod common;
 
@@ -135,5 +135,133 @@ fn a_block_on_15_degrees_comes_to_rest_and_stays() {
     assert!(
         after < 1e-5,
         "the centre of mass moved {after} m after settling"
+    );
+}
+
+/// The shelf's height above the flat bed (m), from which the stream falls.
+const SHELF: Real = 0.12;
+/// The spacing Δx (m) of the heap scene.
+const HEAP_DX: Real = 0.0025;
+
+/// A stream fed slowly along a shelf 0.12 m high that ends in a near-vertical face (the wall),
+/// from which it falls onto a flat Coulomb bed (δ = φ = 27°) and builds half a heap against
+/// the face; 3 s of feeding at 2 kg/(s·m) (the stream 5 mm deep at 0.27 m/s), then 2.5 s for
+/// the shelf to drain and the heap to settle. The fall is 1.5 m/s at most: c = 30 m/s keeps
+/// c ≈ 20 |u|max. With the equation of state's tension (see the test).
+fn heap_against_a_wall() -> String {
+    format!(
+        r#"
+[terrain]
+points = [[0.0, {SHELF}], [0.03, {SHELF}], [{FACE}, 0.0], [0.6, 0.0]]
+upstream_wall = 0.05
+[material]
+density = 1500.0
+rheology = {{ kind = "drucker_prager", friction_angle = 27.0 }}
+[bed]
+friction = {{ kind = "coulomb", angle = 27.0 }}
+[numerics]
+dx = {HEAP_DX}
+sound_speed = 30.0
+tension = true
+[inflow]
+mass_rate = 2.0
+thickness = 0.005
+until = 3.0
+[end]
+time = 5.5
+"#
+    )
+}
+
+/// The foot of the shelf's face (m).
+const FACE: Real = 0.032;
+
+/// The free surface of the particles on the flat bed: for each column 2Δx wide, the highest
+/// particle's height plus Δx/2, by the column's centre x (m).
+fn free_surface(solver: &Solver, from_x: Real, to_x: Real) -> Vec<(Real, Real)> {
+    let width = 2.0 * HEAP_DX;
+    let columns = ((to_x - from_x) / width).ceil() as usize;
+    let mut top = vec![Real::NEG_INFINITY; columns];
+    for x in &solver.particles().x {
+        if x.x >= from_x && x.x < to_x && x.y < SHELF - HEAP_DX {
+            let k = ((x.x - from_x) / width) as usize;
+            top[k] = top[k].max(x.y + 0.5 * HEAP_DX);
+        }
+    }
+    top.iter()
+        .enumerate()
+        .filter(|(_, z)| z.is_finite())
+        .map(|(k, &z)| (from_x + (k as Real + 0.5) * width, z))
+        .collect()
+}
+
+/// The least-squares slope dz/dx of points (x, z).
+fn fitted_slope(points: &[(Real, Real)]) -> Real {
+    let n = points.len() as Real;
+    let (mx, mz) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, z)| (a + x / n, b + z / n));
+    let (sxz, sxx) = points.iter().fold((0.0, 0.0), |(a, b), (x, z)| {
+        (a + (x - mx) * (z - mz), b + (x - mx) * (x - mx))
+    });
+    sxz / sxx
+}
+
+#[test]
+fn a_heap_fed_slowly_against_a_wall_stands_at_the_friction_angle() {
+    // A cohesionless Mohr–Coulomb material holds a free surface up to φ and flows on any
+    // steeper one (the infinite slope: τ/σ = tan θ against tan φ), so a heap built by a slow
+    // stream stands at φ = 27°; the issue's band is 2°. Its flank is read between a fifth and
+    // four fifths of its height, clear of the pile where the stream lands and of the toe.
+    // Measured: 0.0605 m high, the flank at 26.0°, the largest speed 2.2e-6 m/s at 5.5 s.
+    //
+    // Tension is set, not the material's default: without it the same heap is porous (its
+    // outline 3.7 × the particles' volume Σ m/ρ, the density frozen at ρ₀ in a loose
+    // arrangement), reaches the shelf, stands at 37° and still moves at 0.1 m/s at 5.5 s.
+    // With tension a block on 40° lags Coulomb's by 17 %, which is why the default is
+    // without.
+    let mut scene = common::scene(&heap_against_a_wall());
+    advance_to(&mut scene.solver, 5.5);
+    let s = &scene.solver;
+    let surface = free_surface(s, FACE, 0.6);
+    let height = surface.iter().map(|p| p.1).fold(0.0, Real::max);
+    let flank: Vec<(Real, Real)> = surface
+        .iter()
+        .copied()
+        .skip_while(|p| p.1 < height - 1e-9)
+        .filter(|p| p.1 > 0.2 * height && p.1 < 0.8 * height)
+        .collect();
+    let angle = -fitted_slope(&flank).atan().to_degrees();
+    // The heap is dense: its outline holds the particles' volume. Each column's top is its
+    // highest particle's, so on a flank at φ the outline stands ½ · 2Δx · tan φ ≈ Δx/2 above
+    // the mean surface over about 24 columns: 4 % of this heap's area; the toe's single
+    // layer and the landing pile's rough top add to it. Measured 8.7 %; 15 % bounds it and
+    // is far from the porous heap's factor 3.7.
+    let p = s.particles();
+    let volume: Real = (0..p.len())
+        .filter(|&k| p.x[k].x > FACE)
+        .map(|k| p.m[k] / p.rho[k])
+        .sum();
+    let outline: Real = surface.iter().map(|&(_, z)| 2.0 * HEAP_DX * z).sum();
+    // The heap's particles, beyond a kernel support from the face (at the face the shelf's
+    // last grains may still trickle down).
+    let v = (0..p.len())
+        .filter(|&k| p.x[k].x > FACE + 2.0 * 1.2 * HEAP_DX)
+        .map(|k| p.u[k].norm())
+        .fold(0.0, Real::max);
+    eprintln!(
+        "heap {height:.4} m high, flank {angle:.2}° over {} columns, volume {volume:.5} m² in \
+         an outline of {outline:.5} m², largest speed {v:.2e} m/s",
+        flank.len()
+    );
+    assert!(flank.len() >= 8, "the flank spans {} columns", flank.len());
+    assert!((angle - 27.0).abs() < 2.0, "the flank stands at {angle}°");
+    assert!(
+        (outline / volume - 1.0).abs() < 0.15,
+        "the outline {outline} m² against the particles' {volume} m²"
+    );
+    assert!(
+        v < 1e-3 * (G * height).sqrt(),
+        "a particle still moves at {v} m/s"
     );
 }
