@@ -82,11 +82,11 @@ fn the_material_defaults_are_the_measured_wall_no_density_filter_and_a_tenth() {
 
 #[test]
 fn a_block_on_40_degrees_slides_at_coulombs_acceleration_within_3_percent() {
-    // Its centre of mass travels g (sin θ − cos θ tan δ) t²/2 = 1.2384 m in 1 s; the issue's
-    // band for a block on θ > δ is 3 %. Measured: 1.2413 m (+0.23 %; +0.57 % with a = 0.01),
-    // the start's settling included. The same block with the hydrostatic increment along the bed travels 1.073 m
-    // (−13 %): the rows' pressure, raised downslope as in a pool, pushes the bed layer
-    // uphill, which is why the material's default is the measured gradient.
+    // Its centre of mass travels g (sin θ − cos θ tan δ) t²/2 = 1.2384 m in 1 s; the band for
+    // a block on θ > δ is 3 %. Measured: 1.2413 m (+0.23 %; +0.57 % with a = 0.01), the
+    // start's settling included. The same block with the hydrostatic increment along the bed
+    // travels 1.073 m (−13 %): the rows' pressure, raised downslope as in a pool, pushes the
+    // bed layer uphill, which is why the material's default is the measured gradient.
     let mut scene = common::scene(&block_on_slope(40.0));
     let start = centre_of_mass(&scene.solver);
     advance_to(&mut scene.solver, 1.0);
@@ -105,7 +105,7 @@ fn a_block_on_15_degrees_comes_to_rest_and_stays() {
     // θ = 15° < δ = 27°: the block stays. Its vertical end faces slump within the first
     // 0.4 s (the centre of mass moves about 1 mm), then the only motion is the elastic
     // ringing, which the artificial viscosity damps: the largest speed of any particle must be
-    // below the 10⁻³ √(g h) = 0.50 mm/s from 2 s on (measured: 5e-16 m/s, the bed's
+    // below the rest criterion 10⁻³ √(g h) = 0.50 mm/s from 2 s on (measured: 5e-16 m/s, the bed's
     // static friction holding a block whose ringing has died out). With a = 0.01 it rings at
     // 0.25–0.52 mm/s from 2 to 2.5 s; with the density filter every 20 steps at 1–3 mm/s. The
     // apparent-viscosity model creeps at ρ g h² sin θ/(2ζ⁰_max) instead, without end.
@@ -211,7 +211,7 @@ fn fitted_slope(points: &[(Real, Real)]) -> Real {
 fn a_heap_fed_slowly_against_a_wall_stands_at_the_friction_angle() {
     // A cohesionless Mohr–Coulomb material holds a free surface up to φ and flows on any
     // steeper one (the infinite slope: τ/σ = tan θ against tan φ), so a heap built by a slow
-    // stream stands at φ = 27°; the band is 2°. Its flank is read between a fifth and
+    // stream stands at φ = 27°; the band is 2°. Its flank is read between a fifth and
     // four fifths of its height, clear of the pile where the stream lands and of the toe.
     // Measured: 0.0605 m high, the flank at 26.0°, the largest speed 2.2e-6 m/s at 5.5 s.
     //

@@ -376,7 +376,7 @@ fn drucker_prager_scene(l: Real, wall_past_foot: Real) -> String {
 
 #[test]
 fn the_elastic_plastic_material_holds_every_result_within_3_percent_over_four_decades() {
-    // The acceptance, on the wall 0.5 L past the foot where the flow reaches it while
+    // Froude similarity, on the wall 0.5 L past the foot where the flow reaches it while
     // still moving: runout, the deposit's length and height, the settled force, the impulse,
     // the peak force and k_peak, each within 3 % over L = 0.05 to 50 m. Measured: 0.00, 0.11,
     // 0.00, 0.01, 0.01, 0.00 and 0.00 % (with a = 0.01 in place of the material's 0.1: 0.00,
