@@ -73,6 +73,8 @@ fn the_material_defaults_are_the_measured_wall_no_density_filter_and_a_tenth() {
     );
     assert_eq!(n.density_filter_interval, Some(0));
     assert_eq!(n.artificial_viscosity.alpha, Some(0.1));
+    assert_eq!(n.tension, Some(false));
+    assert_eq!(n.density_diffusion, Some(0.0));
     // The acoustic step at the longitudinal wave c √(2 (1 − ν)), ν = 0.3: C h/(c √1.4).
     let limits = scene.solver.initial_limits();
     let h = 1.2 * 0.005;
@@ -80,14 +82,10 @@ fn the_material_defaults_are_the_measured_wall_no_density_filter_and_a_tenth() {
     assert!(limits.viscous.is_infinite());
 }
 
-#[test]
-fn a_block_on_40_degrees_slides_at_coulombs_acceleration_within_3_percent() {
-    // Its centre of mass travels g (sin θ − cos θ tan δ) t²/2 = 1.2384 m in 1 s; the band for
-    // a block on θ > δ is 3 %. Measured: 1.2413 m (+0.23 %; +0.57 % with a = 0.01), the
-    // start's settling included. The same block with the hydrostatic increment along the bed
-    // travels 1.073 m (−13 %): the rows' pressure, raised downslope as in a pool, pushes the
-    // bed layer uphill, which is why the material's default is the measured gradient.
-    let mut scene = common::scene(&block_on_slope(40.0));
+/// The block of `toml` on 40°, δ = 27°: its centre of mass travels within 3 % of
+/// g (sin θ − cos θ tan δ) t²/2 in 1 s.
+fn assert_slides_as_coulombs_block(toml: &str) {
+    let mut scene = common::scene(toml);
     let start = centre_of_mass(&scene.solver);
     advance_to(&mut scene.solver, 1.0);
     let travel = (centre_of_mass(&scene.solver) - start).norm();
@@ -98,6 +96,16 @@ fn a_block_on_40_degrees_slides_at_coulombs_acceleration_within_3_percent() {
         ((travel - block) / block).abs() < 0.03,
         "centre of mass moved {travel} m, a block sliding on the bed {block} m"
     );
+}
+
+#[test]
+fn a_block_on_40_degrees_slides_at_coulombs_acceleration_within_3_percent() {
+    // Its centre of mass travels g (sin θ − cos θ tan δ) t²/2 = 1.2384 m in 1 s; the band for
+    // a block on θ > δ is 3 %. Measured: 1.2413 m (+0.23 %; +0.57 % with a = 0.01), the
+    // start's settling included. The same block with the hydrostatic increment along the bed
+    // travels 1.073 m (−13 %): the rows' pressure, raised downslope as in a pool, pushes the
+    // bed layer uphill, which is why the material's default is the measured gradient.
+    assert_slides_as_coulombs_block(&block_on_slope(40.0));
 }
 
 #[test]
@@ -264,4 +272,113 @@ fn a_heap_fed_slowly_against_a_wall_stands_at_the_friction_angle() {
         v < 1e-3 * (G * height).sqrt(),
         "a particle still moves at {v} m/s"
     );
+}
+
+/// The steady strip of `talus validate`'s Bagnold case (a periodic layer h = 2 cm deep on 25°,
+/// 20 spacings long, no-slip bed, gradient correction, no artificial viscosity), at h/10,
+/// released at rest, of the elastic–plastic μ(I) material with its own numerics defaults.
+fn bagnold_strip() -> String {
+    r#"
+[terrain]
+points = [[0.0, 0.0], [0.04, 0.0]]
+[periodic]
+slope = 25.0
+[material]
+density = 1500.0
+rheology = { kind = "mu_i_elastoplastic" }
+[bed]
+friction = { kind = "no_slip" }
+[numerics]
+dx = 0.002
+sound_speed = 15.0
+gradient_correction = true
+artificial_viscosity = { alpha = 0.0 }
+[[release]]
+s_start = 0.0
+s_end = 0.04
+thickness = 0.02
+[end]
+time = 12.0
+"#
+    .to_string()
+}
+
+#[test]
+fn the_elastoplastic_mu_i_defaults_are_tension_and_density_diffusion() {
+    let scene = common::scene(&bagnold_strip());
+    let n = scene.scenario.numerics.as_ref().unwrap();
+    assert_eq!(n.tension, Some(true));
+    assert_eq!(n.density_diffusion, Some(1.0));
+    assert_eq!(n.density_filter_interval, Some(0));
+    assert!(scene.solver.initial_limits().viscous.is_infinite());
+}
+
+#[test]
+fn the_elastoplastic_mu_i_strip_takes_bagnolds_profile() {
+    // μ(I) = tan 25° gives I = 0.132 and Bagnold's u(z) = (2/3)(I/d)√(ρ g cos θ/ρ_s)
+    // (h^{3/2} − (h − z)^{3/2}), u_s = 1.093 m/s. The band at h/10 is the validation's for the
+    // viscous μ(I) at that resolution, 10 % of u_s RMS over the layers (the viscous μ(I)
+    // reaches 5 %). The layers' speeds are averaged over 8–12 s, where the flow is steady but
+    // single samples scatter (9–14 % measured one by one); measured 9.2 %. Without tension and diffusion the
+    // layer dilates, loses its pressure and with it its friction, and runs away.
+    let mut scene = common::scene(&bagnold_strip());
+    let (h, dx, theta): (Real, Real, Real) = (0.02, 0.002, 25f64.to_radians());
+    let mu_i = talus::sph::rheology::MuI::default();
+    let i = mu_i.steady_inertial_number(theta).unwrap();
+    let k = (2.0 / 3.0) * (i / mu_i.grain_diameter) * (1500.0 * G * theta.cos() / 2500.0).sqrt();
+    let exact = |z: Real| k * (h.powf(1.5) - (h - z).max(0.0).powf(1.5));
+    let mut layers = [(0.0, 0usize); 12];
+    for sample in 0..=8 {
+        advance_to(&mut scene.solver, 8.0 + 0.5 * sample as Real);
+        let p = scene.solver.particles();
+        for (x, u) in p.x.iter().zip(&p.u) {
+            let l = ((x.y / dx).max(0.0) as usize).min(layers.len() - 1);
+            layers[l].0 += u.x;
+            layers[l].1 += 1;
+        }
+    }
+    let errors: Vec<Real> = layers
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.1 > 0)
+        .map(|(l, s)| s.0 / s.1 as Real - exact((l as Real + 0.5) * dx))
+        .collect();
+    let rms = (errors.iter().map(|e| e * e).sum::<Real>() / errors.len() as Real).sqrt();
+    eprintln!(
+        "RMS {:.2} % of u_s = {:.3} m/s",
+        100.0 * rms / exact(h),
+        exact(h)
+    );
+    assert!(rms / exact(h) <= 0.10, "RMS {} of u_s", rms / exact(h));
+}
+
+#[test]
+fn with_tension_and_density_diffusion_a_block_slides_as_coulombs_and_rests() {
+    // With tension alone the block on 40° lags Coulomb's by 17 %: its pressure rings through
+    // zero and the bed friction, which counts tension as zero, rectifies the swings. The
+    // density diffusion smooths them away: measured +0.39 % (band 3 %); the block on 15° is
+    // then at rest within 5e-5 m/s from 2 s on (the rest criterion 10⁻³ √(g h) = 0.50 mm/s),
+    // where the diffusion is switched off by the shear-rate gate.
+    let with = |angle| {
+        block_on_slope(angle).replace(
+            "sound_speed = 60.0",
+            "sound_speed = 60.0\ntension = true\ndensity_diffusion = 1.0",
+        )
+    };
+    assert_slides_as_coulombs_block(&with(40.0));
+    let mut scene = common::scene(&with(15.0));
+    let limit = 1e-3 * (G * THICKNESS).sqrt();
+    for k in 0..=5 {
+        advance_to(&mut scene.solver, 2.0 + 0.1 * k as Real);
+        let v = largest_speed(&scene.solver);
+        eprintln!(
+            "t = {:.1} s: largest speed {v:.2e} m/s",
+            scene.solver.time()
+        );
+        assert!(
+            v < limit,
+            "at t = {} s a particle moves at {v} m/s",
+            scene.solver.time()
+        );
+    }
 }

@@ -48,13 +48,17 @@ pub struct Numerics {
     /// Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_repulsion: Option<LennardJones>,
-    /// Whether the equation of state may give negative pressure (tension). Default false:
-    /// cohesionless granular matter carries no tension, and in a weakly compressible scheme a
-    /// splash loses density through the continuity equation, so with tension it would pull
-    /// itself together (the tensile instability) and gain energy it never had. Without
-    /// tension, density is held at ρ₀ or above (below ρ₀ it carries no pressure either way).
-    #[serde(default)]
-    pub tension: bool,
+    /// Whether the equation of state may give negative pressure (tension). Default false
+    /// for an apparent-viscosity material: cohesionless granular matter carries no tension,
+    /// and in a weakly compressible scheme a splash loses density through the continuity
+    /// equation, so with tension it would pull itself together (the tensile instability) and
+    /// gain energy it never had. Without tension, density is held at ρ₀ or above (below ρ₀ it
+    /// carries no pressure either way). True for the elastic–plastic μ(I) material
+    /// (`mu_i_elastoplastic`), with the density diffusion that keeps its pressure from ringing
+    /// through zero ([`Numerics::resolve_for`]): without both its sheared layer dilates and
+    /// loses its friction.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tension: Option<bool>,
     /// Whether the velocity gradient is corrected to first order (Bonet & Lok 1999):
     /// ∇u = G M⁻¹ with G = Σ Vᵦ (uᵦ − uₐ) ⊗ ∇ₐW and M = Σ Vᵦ (xᵦ − xₐ) ⊗ ∇ₐW, so that a
     /// linear velocity field is differentiated exactly also where the kernel is cut by a wall
@@ -69,6 +73,16 @@ pub struct Numerics {
     /// nothing but the artificial viscosity damps them ([`Numerics::resolve_for`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub density_filter_interval: Option<u32>,
+    /// δ of the density diffusion term added to the continuity equation (Molteni & Colagrossi
+    /// 2009, with the hydrostatic part taken out as Fourtakas et al. 2019 take it out):
+    /// dρₐ/dt += δ h c Σᵦ 2 (ρᵦ − ρₐ − ρ₀ g·(xᵦ − xₐ)/c²) (xᵦ − xₐ)·∇ₐWₐᵦ Vᵦ/|xᵦ − xₐ|².
+    /// It smooths the particle-scale pressure noise of weakly compressible SPH, which a yield
+    /// or a bed friction that counts tension as zero rectifies into extra friction. An
+    /// elastic–plastic material is diffused only where it shears (γ̇ h above the rest
+    /// criterion 10⁻³ √(g h)), so that a deposit at rest stays at rest (dimensionless, in
+    /// [0, 1]). Default 0 (none); 1 for `mu_i_elastoplastic` ([`Numerics::resolve_for`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density_diffusion: Option<Real>,
     /// The guard of last resort: a particle that ends a step behind a wall, or closer to it than
     /// this fraction of Δx, is put back at that distance and loses its velocity into the wall;
     /// each time is counted. Default 0.1.
@@ -120,6 +134,11 @@ fn default_alpha() -> Real {
 
 /// The linear coefficient a of an elastic–plastic material.
 const ELASTIC_PLASTIC_ALPHA: Real = 0.1;
+
+/// The density diffusion δ of an elastic–plastic μ(I) material, with tension: its steady
+/// strip on 25° is within 9.1 % of Bagnold's profile at h/10 with 1, 32 % with 0.1, and
+/// dilates and runs away without tension and diffusion.
+const RATE_DEPENDENT_DIFFUSION: Real = 1.0;
 
 impl ArtificialViscosity {
     /// The linear coefficient a: as given or resolved, else the default 0.01.
@@ -245,18 +264,21 @@ impl Numerics {
             wall_force: WallForce::default(),
             wall_pressure_along: None,
             wall_repulsion: None,
-            tension: false,
+            tension: None,
             gradient_correction: false,
             density_filter_interval: None,
+            density_diffusion: None,
             guard_distance: default_guard(),
         }
     }
 
     /// Fills in the defaults that depend on the material: an elastic–plastic one (`plastic`)
     /// gets `wall_pressure_along = "measured"`, `density_filter_interval = 0` and
-    /// `artificial_viscosity.alpha = 0.1`, every other `"hydrostatic"`, 20 and 0.01. A value
-    /// given is kept.
-    pub fn resolve_for(&mut self, plastic: bool) {
+    /// `artificial_viscosity.alpha = 0.1`, every other `"hydrostatic"`, 20 and 0.01; one whose
+    /// yield follows its shear rate (`rate_dependent`, `mu_i_elastoplastic`) also
+    /// `tension = true` and `density_diffusion = 1`, every other false and 0. A value given is
+    /// kept.
+    pub fn resolve_for(&mut self, plastic: bool, rate_dependent: bool) {
         self.artificial_viscosity.alpha.get_or_insert(if plastic {
             ELASTIC_PLASTIC_ALPHA
         } else {
@@ -269,6 +291,20 @@ impl Numerics {
         });
         self.density_filter_interval
             .get_or_insert(if plastic { 0 } else { default_filter() });
+        let dense = plastic && rate_dependent;
+        self.tension.get_or_insert(dense);
+        self.density_diffusion
+            .get_or_insert(if dense { RATE_DEPENDENT_DIFFUSION } else { 0.0 });
+    }
+
+    /// Whether the equation of state carries tension: as given or resolved, else false.
+    pub fn tension(&self) -> bool {
+        self.tension.unwrap_or(false)
+    }
+
+    /// δ of the density diffusion: as given or resolved, else 0.
+    pub fn density_diffusion(&self) -> Real {
+        self.density_diffusion.unwrap_or(0.0)
     }
 
     /// The wall's pressure along it: as given or resolved, else the default `hydrostatic`.
@@ -333,6 +369,13 @@ impl Numerics {
             return Err(format!(
                 "numerics.gravity must be ≥ 0 m/s², got {}",
                 self.gravity
+            ));
+        }
+        // δ h c Δt/h² of the explicit diffusion grows with δ; 1 is the largest measured here.
+        if !(0.0..=1.0).contains(&self.density_diffusion()) {
+            return Err(format!(
+                "numerics.density_diffusion must be in [0, 1] (0.1 is usual), got {}",
+                self.density_diffusion()
             ));
         }
         if !(0.0..0.5).contains(&self.guard_distance) {

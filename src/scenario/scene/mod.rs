@@ -136,7 +136,10 @@ impl Scene {
         // The numerics defaults that depend on the material, filled into the scenario so that
         // its resolved copy says what ran.
         let mut numerics = numerics;
-        numerics.resolve_for(rheology.is_elastic_plastic());
+        numerics.resolve_for(
+            rheology.is_elastic_plastic(),
+            rheology.is_rate_dependent_plastic(),
+        );
         scenario.numerics = Some(numerics.clone());
         let (dx, h) = (numerics.dx, numerics.h());
         let support = 2.0 * h;
@@ -168,7 +171,7 @@ impl Scene {
             eos: LinearEos {
                 rho0,
                 c: numerics.sound_speed,
-                tension: numerics.tension,
+                tension: numerics.tension(),
             },
         };
         let particles = site.release_blocks(&scenario, numerics.gravity, &mut z_hi, src)?;

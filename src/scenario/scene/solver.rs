@@ -59,6 +59,7 @@ pub(super) fn build(
             RheologyConfig::MohrCoulomb(m) => m.friction_angle,
             RheologyConfig::MuI(m) => m.static_angle,
             RheologyConfig::DruckerPrager(m) => m.friction_angle,
+            RheologyConfig::MuIElastoplastic(m) => m.static_angle,
             _ => 20.0,
         });
         solver.set_side_walls(c.width, deg(angle).tan());

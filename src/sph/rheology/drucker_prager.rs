@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{LocalState, Plasticity, Rheology};
+use super::{LocalState, Plasticity, Rheology, YieldFriction};
 use crate::math::Real;
 
 /// Elastic–perfectly-plastic with a Drucker–Prager yield surface matched to Mohr–Coulomb's φ
@@ -80,14 +80,18 @@ impl DruckerPrager {
                 self.cohesion
             ));
         }
-        if !(self.poisson_ratio >= 0.0 && self.poisson_ratio < 0.5) {
-            return Err(format!(
-                "material.rheology.poisson_ratio must be in [0, 0.5), got {}",
-                self.poisson_ratio
-            ));
-        }
-        Ok(())
+        validate_poisson_ratio(self.poisson_ratio)
     }
+}
+
+/// The elastic part's plane-strain Poisson ratio ν must be in [0, 0.5); the error names the key.
+pub(super) fn validate_poisson_ratio(nu: Real) -> Result<(), String> {
+    if !(0.0..0.5).contains(&nu) {
+        return Err(format!(
+            "material.rheology.poisson_ratio must be in [0, 0.5), got {nu}"
+        ));
+    }
+    Ok(())
 }
 
 impl Rheology for DruckerPrager {
@@ -106,22 +110,59 @@ impl Rheology for DruckerPrager {
     }
     fn plasticity(&self) -> Option<Plasticity> {
         Some(Plasticity {
-            sin_phi: self.friction_angle.to_radians().sin(),
+            friction: YieldFriction::Coulomb {
+                sin_phi: self.friction_angle.to_radians().sin(),
+            },
             cohesion: self.cohesion,
             shear_modulus_ratio: 1.0 - 2.0 * self.poisson_ratio,
         })
     }
 }
 
+impl YieldFriction {
+    /// μ at the pressure `pressure` (Pa, ≥ 0) and shear rate `shear_rate` (1/s).
+    #[inline(always)]
+    pub fn mu(&self, pressure: Real, shear_rate: Real) -> Real {
+        match *self {
+            Self::Coulomb { sin_phi } => sin_phi,
+            Self::MuI {
+                mu_s,
+                mu_2,
+                i0,
+                d_sqrt_rho_s,
+            } => {
+                // μ_s + (μ₂ − μ_s) I/(I₀ + I) with I = γ̇ d √ρ_s/√P, multiplied through by √P
+                // so that P = 0 (I infinite) gives μ₂ without a division by zero.
+                let a = shear_rate * d_sqrt_rho_s;
+                let b = i0 * pressure.sqrt();
+                if a + b > 0.0 {
+                    mu_s + (mu_2 - mu_s) * a / (a + b)
+                } else {
+                    mu_s
+                }
+            }
+        }
+    }
+}
+
 impl Plasticity {
     /// The deviatoric stress (sxx = −szz, sxz) (Pa) after a step of `dt` (s) from `s` at the
-    /// rate `rate` (Pa/s), brought back onto the yield surface R = (P + σₐ) sin φ at the new
-    /// pressure `pressure` (Pa; tension counts as zero) by scaling.
+    /// rate `rate` (Pa/s), brought back onto the yield surface R = μ (P + σₐ) at the new
+    /// pressure `pressure` (Pa; tension counts as zero) and the shear rate `shear_rate` (1/s)
+    /// by scaling.
     #[inline(always)]
-    pub fn advance(&self, s: [Real; 2], rate: [Real; 2], dt: Real, pressure: Real) -> [Real; 2] {
+    pub fn advance(
+        &self,
+        s: [Real; 2],
+        rate: [Real; 2],
+        dt: Real,
+        pressure: Real,
+        shear_rate: Real,
+    ) -> [Real; 2] {
         let trial = [s[0] + dt * rate[0], s[1] + dt * rate[1]];
         let r = (trial[0] * trial[0] + trial[1] * trial[1]).sqrt();
-        let r_max = (pressure.max(0.0) + self.cohesion) * self.sin_phi;
+        let p = pressure.max(0.0);
+        let r_max = (p + self.cohesion) * self.friction.mu(p, shear_rate);
         if r > r_max {
             let k = if r > 0.0 { r_max / r } else { 0.0 };
             [trial[0] * k, trial[1] * k]
@@ -155,15 +196,18 @@ mod tests {
         let p = law();
         let sin_phi = 27f64.to_radians().sin();
         // Inside the surface: the trial stress is kept.
-        let s = p.advance([10.0, 0.0], [100.0, 50.0], 0.1, 1000.0);
+        let s = p.advance([10.0, 0.0], [100.0, 50.0], 0.1, 1000.0, 0.0);
         assert_eq!(s, [20.0, 5.0]);
         // Outside: scaled back onto R = P sin φ, its direction kept.
-        let s = p.advance([0.0, 0.0], [3000.0, 4000.0], 1.0, 1000.0);
+        let s = p.advance([0.0, 0.0], [3000.0, 4000.0], 1.0, 1000.0, 5.0);
         let r = (s[0] * s[0] + s[1] * s[1]).sqrt();
         assert!((r - 1000.0 * sin_phi).abs() < 1e-9);
         assert!((s[0] / s[1] - 0.75).abs() < 1e-12);
         // Tension carries no shear in a cohesionless material.
-        assert_eq!(p.advance([5.0, 5.0], [0.0, 0.0], 1.0, -10.0), [0.0, 0.0]);
+        assert_eq!(
+            p.advance([5.0, 5.0], [0.0, 0.0], 1.0, -10.0, 0.0),
+            [0.0, 0.0]
+        );
     }
 
     #[test]

@@ -2,21 +2,23 @@
 //!
 //! Every rheology but one is an apparent-viscosity model behind the [`Rheology`] trait: the
 //! solver computes the strain rate, asks for ζ, and forms the deviatoric stress
-//! τ = 2ζ (ε̇ − ½ tr(ε̇) I) of Lachamp et al. (2002), Eq. 10. The elastic–perfectly-plastic
-//! [`DruckerPrager`] instead carries its deviatoric stress as a state of each particle and
-//! hands the solver its [`Plasticity`]. A new rheology is a new file implementing the trait,
+//! τ = 2ζ (ε̇ − ½ tr(ε̇) I) of Lachamp et al. (2002), Eq. 10. The elastic–plastic
+//! [`DruckerPrager`] and [`ElastoplasticMuI`] instead carry their deviatoric stress as a state
+//! of each particle and hand the solver their [`Plasticity`]. A new rheology is a new file implementing the trait,
 //! plus a variant of [`RheologyConfig`].
 
 mod drucker_prager;
 mod herschel_bulkley;
 mod mohr_coulomb;
 mod mu_i;
+mod mu_i_elastoplastic;
 mod newtonian;
 
 pub use drucker_prager::DruckerPrager;
 pub use herschel_bulkley::HerschelBulkley;
 pub use mohr_coulomb::{Caps, MohrCoulomb, MohrCoulombCaps, MohrCoulombLaw};
 pub use mu_i::MuI;
+pub use mu_i_elastoplastic::ElastoplasticMuI;
 pub use newtonian::Newtonian;
 
 use serde::{Deserialize, Serialize};
@@ -52,12 +54,35 @@ pub struct FlowScale {
     pub gravity: Real,
 }
 
-/// The elastic–perfectly-plastic law of a rheology whose deviatoric stress is a particle
-/// state ([`DruckerPrager`]).
+/// The friction μ of an elastic–plastic material's yield surface R ≤ μ (P + σₐ), R the
+/// radius of Mohr's circle in the slice's plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum YieldFriction {
+    /// μ = sin φ: Drucker–Prager matched to Mohr–Coulomb in plane strain ([`DruckerPrager`]).
+    Coulomb {
+        /// sin φ.
+        sin_phi: Real,
+    },
+    /// μ = μ(I) = μ_s + (μ₂ − μ_s)/(1 + I₀/I), I = γ̇ d √(ρ_s/P), at the particle's shear rate
+    /// γ̇ ([`ElastoplasticMuI`]).
+    MuI {
+        /// μ_s = tan of the static angle.
+        mu_s: Real,
+        /// μ₂ = tan of the limit angle.
+        mu_2: Real,
+        /// I₀.
+        i0: Real,
+        /// d √ρ_s (m·√(kg/m³)), so that I = γ̇ d √ρ_s/√P.
+        d_sqrt_rho_s: Real,
+    },
+}
+
+/// The elastic–plastic law of a rheology whose deviatoric stress is a particle state
+/// ([`DruckerPrager`], [`ElastoplasticMuI`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plasticity {
-    /// sin φ of the yield surface R = (P + σₐ) sin φ.
-    pub sin_phi: Real,
+    /// μ of the yield surface R = μ (P + σₐ).
+    pub friction: YieldFriction,
     /// Cohesion σₐ (Pa).
     pub cohesion: Real,
     /// G/(ρ₀ c²), the shear modulus over the equation of state's areal bulk modulus: 1 − 2ν.
@@ -98,6 +123,9 @@ pub enum RheologyConfig {
     /// Elastic–perfectly-plastic with a Drucker–Prager surface matched to φ (Bui, Fukagawa,
     /// Sako & Ohno 2008).
     DruckerPrager(DruckerPrager),
+    /// Elastic–plastic with the yield friction μ(I) at the particle's shear rate (Dunatunga &
+    /// Kamrin 2015): μ(I)'s steady flows, an elastic solid below μ_s.
+    MuIElastoplastic(ElastoplasticMuI),
     /// A Newtonian fluid of constant viscosity; `viscosity = 0` is the inviscid limit (only the
     /// artificial viscosity acts), used for verification.
     Newtonian(Newtonian),
@@ -118,6 +146,7 @@ impl RheologyConfig {
             Self::MuI(m) => Box::new(m.clone()),
             Self::HerschelBulkley(m) => Box::new(m.clone()),
             Self::DruckerPrager(m) => Box::new(m.clone()),
+            Self::MuIElastoplastic(m) => Box::new(m.clone()),
             Self::Newtonian(n) => Box::new(n.clone()),
         })
     }
@@ -130,6 +159,7 @@ impl RheologyConfig {
             Self::MuI(_)
             | Self::HerschelBulkley(_)
             | Self::DruckerPrager(_)
+            | Self::MuIElastoplastic(_)
             | Self::Newtonian(_) => None,
         }
     }
@@ -142,6 +172,7 @@ impl RheologyConfig {
             Self::MuI(_)
             | Self::HerschelBulkley(_)
             | Self::DruckerPrager(_)
+            | Self::MuIElastoplastic(_)
             | Self::Newtonian(_) => None,
         }
     }
@@ -149,7 +180,13 @@ impl RheologyConfig {
     /// Whether the model is elastic–plastic (its deviatoric stress a particle state), which
     /// sets some numerics defaults ([`crate::sph::Numerics::resolve_for`]).
     pub fn is_elastic_plastic(&self) -> bool {
-        matches!(self, Self::DruckerPrager(_))
+        matches!(self, Self::DruckerPrager(_) | Self::MuIElastoplastic(_))
+    }
+
+    /// Whether the model is elastic–plastic with a yield that follows the shear rate
+    /// (`mu_i_elastoplastic`), which sets further numerics defaults.
+    pub fn is_rate_dependent_plastic(&self) -> bool {
+        matches!(self, Self::MuIElastoplastic(_))
     }
 
     /// Checks every parameter; the error names the key.
@@ -159,6 +196,7 @@ impl RheologyConfig {
             Self::MuI(m) => m.validate(),
             Self::HerschelBulkley(m) => m.validate(),
             Self::DruckerPrager(m) => m.validate(),
+            Self::MuIElastoplastic(m) => m.validate(),
             Self::Newtonian(n) => n.validate(),
         }
     }

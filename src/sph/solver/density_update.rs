@@ -45,7 +45,7 @@ impl Solver {
             .zip(self.stress.par_iter_mut())
             .enumerate()
             .for_each(|(i, (s, stress))| {
-                *s = law.advance(*s, rates[i], dt, pressure[i]);
+                *s = law.advance(*s, rates[i], dt, pressure[i], stress.shear_rate);
                 (stress.tau_xx, stress.tau_xz) = (s[0], s[1]);
             });
     }

@@ -79,6 +79,10 @@ impl Solver {
         let rheology = self.rheology.as_ref();
         let correct = self.numerics.gradient_correction;
         let nu_cap = self.nu_cap;
+        // δ h c of the density diffusion term.
+        let diffusion = self.numerics.density_diffusion() * self.numerics.h() * self.eos.c;
+        let shear_gate = 1e-3 * (self.gravity.norm() / self.numerics.h()).sqrt();
+        let rho_g = self.gravity * (self.eos.rho0 / (self.eos.c * self.eos.c));
         let (max_nu, capped) = self
             .stress
             .par_iter_mut()
@@ -89,6 +93,7 @@ impl Solver {
             .map(|(i, ((stress, rates), rate))| {
                 let (ui, rhoi) = (particles.u[i], particles.rho[i]);
                 let mut drho = 0.0;
+                let mut diffused = 0.0;
                 let mut count = 0u32;
                 // (∇u)ₐ = Σᵦ (mᵦ/ρᵦ)(uᵦ − uₐ) ⊗ ∇ₐWₐᵦ
                 let (mut gxx, mut gxz, mut gzx, mut gzz) = (0.0, 0.0, 0.0, 0.0);
@@ -100,6 +105,12 @@ impl Solver {
                     let uji = particles.u[j] - ui;
                     // Eq. 5: dρₐ/dt = Σᵦ mᵦ (uₐ − uᵦ)·∇ₐWₐᵦ
                     drho -= mj * uji.dot(&gw);
+                    if diffusion > 0.0 {
+                        // ψₐᵦ·∇ₐWₐᵦ with xᵦ − xₐ = −r: −2 (ρᵦ − ρₐ + ρ₀ g·r/c²) r·∇ₐW/r².
+                        let rhoj = particles.rho[j];
+                        let excess = rhoj - rhoi + rho_g.dot(&r);
+                        diffused -= 2.0 * excess * r.dot(&gw) / r2 * (mj / rhoj);
+                    }
                     if VISCOUS {
                         let vj = mj / particles.rho[j];
                         let du = uji * vj;
@@ -116,12 +127,6 @@ impl Solver {
                         }
                     }
                 });
-                drho += wall_model.density_rate(contacts.get(i), ui, rhoi);
-                *rates = Rates {
-                    drho,
-                    neighbours: count,
-                    ..Rates::default()
-                };
                 if VISCOUS {
                     let mut g = (gxx, gxz, gzx, gzz);
                     if correct {
@@ -141,6 +146,21 @@ impl Solver {
                         *stress = stress_from_gradient(g, rheology, pressure[i], ui, rhoi, nu_cap);
                     }
                 }
+                // An elastic–plastic material is diffused only where it shears: where the
+                // velocity across a smoothing length, γ̇ h, exceeds the rest criterion
+                // 10⁻³ √(g h). A deposit at rest stays exactly where its elastic
+                // equilibrium holds it, which a diffused density would keep moving.
+                let diffuses =
+                    diffusion > 0.0 && (plastic.is_none() || stress.shear_rate > shear_gate);
+                if diffuses {
+                    drho += diffusion * diffused;
+                }
+                drho += wall_model.density_rate(contacts.get(i), ui, rhoi);
+                *rates = Rates {
+                    drho,
+                    neighbours: count,
+                    ..Rates::default()
+                };
                 // The time-step limit's ν and the capped count (zero for an inviscid material).
                 let nu = stress.zeta / rhoi;
                 (

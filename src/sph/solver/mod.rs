@@ -33,7 +33,7 @@ use crate::sph::kernel::{CubicSpline, GradientTable};
 use crate::sph::neighbours::CellList;
 use crate::sph::params::{GuardLimits, Numerics};
 use crate::sph::particles::{Particles, PermuteScratch};
-use crate::sph::rheology::{Plasticity, Rheology};
+use crate::sph::rheology::{Plasticity, Rheology, YieldFriction};
 use crate::sph::timestep::TimeStepLimits;
 use crate::terrain::walls::{BedFriction, Walls};
 
@@ -184,7 +184,11 @@ impl Solver {
         particles: Particles,
     ) -> Self {
         let mut numerics = numerics;
-        numerics.resolve_for(rheology.plasticity().is_some());
+        let plasticity = rheology.plasticity();
+        numerics.resolve_for(
+            plasticity.is_some(),
+            plasticity.is_some_and(|p| matches!(p.friction, YieldFriction::MuI { .. })),
+        );
         let kernel = CubicSpline::new(numerics.h());
         let wall_model = WallModel {
             force: numerics.wall_force,
@@ -213,7 +217,7 @@ impl Solver {
             eos: LinearEos {
                 rho0,
                 c: numerics.sound_speed,
-                tension: numerics.tension,
+                tension: numerics.tension(),
             },
             numerics,
             guards,
