@@ -109,6 +109,15 @@ pub fn granular_drucker_prager_scenario(n: usize) -> String {
     )
 }
 
+/// [`granular_scenario`] with the elastic–plastic μ(I) material (`mu_i_elastoplastic`) and its
+/// own numerics defaults (tension and density diffusion among them).
+pub fn granular_mu_i_elastoplastic_scenario(n: usize) -> String {
+    granular_scenario(n).replace(
+        r#"rheology = { kind = "mohr_coulomb", caps = "lachamp2002_table1" }"#,
+        r#"rheology = { kind = "mu_i_elastoplastic" }"#,
+    )
+}
+
 fn median(v: &mut [Real]) -> Real {
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]

@@ -16,6 +16,9 @@ pub enum BenchCase {
     Granular,
     /// The same block, elastic–perfectly-plastic (Drucker–Prager, φ = 27°).
     GranularDruckerPrager,
+    /// The same block, elastic–plastic with μ(I) as its yield, with tension and density
+    /// diffusion.
+    GranularMuIElastoplastic,
     /// The depth-averaged model on the shipped avaAlr and avaWog paths, from release to rest
     /// (`--sizes`: particles over the release, e.g. 400; `--steps` and `--flow-time` unused).
     DepthAveraged,
@@ -28,6 +31,7 @@ impl BenchCase {
             Self::DamBreak => "dam break",
             Self::Granular => "granular flume",
             Self::GranularDruckerPrager => "granular flume (Drucker–Prager)",
+            Self::GranularMuIElastoplastic => "granular flume (elastic–plastic μ(I))",
             Self::DepthAveraged => "depth-averaged",
         }
     }
@@ -38,6 +42,7 @@ impl BenchCase {
             Self::DamBreak => talus::bench::dam_break_scenario(n),
             Self::Granular => talus::bench::granular_scenario(n),
             Self::GranularDruckerPrager => talus::bench::granular_drucker_prager_scenario(n),
+            Self::GranularMuIElastoplastic => talus::bench::granular_mu_i_elastoplastic_scenario(n),
             Self::DepthAveraged => String::new(),
         }
     }
