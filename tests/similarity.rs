@@ -398,3 +398,38 @@ fn the_elastic_plastic_material_holds_every_result_within_3_percent_over_four_de
         );
     }
 }
+
+/// The grain diameter (m) of the elastic–plastic μ(I) scene at L = 0.05 m (the glass beads of
+/// Jop et al.), scaled with L: I = γ̇ d/√(P/ρ_s) is the same at every scale only so.
+const GRAIN_AT_5_CM: Real = 0.53e-3;
+
+#[test]
+fn the_elastic_plastic_mu_i_material_holds_every_result_within_3_percent_with_d_scaled() {
+    // As the Drucker–Prager test above, with μ(I) as the yield and d ∝ L (0.53 mm at
+    // L = 0.05 m, 0.53 m at 50 m); its numerics defaults add tension and the density
+    // diffusion, whose δ h c scales as L^{3/2} and whose shear gate as 1/√L, as Froude
+    // similarity asks. Measured: 0.00, 0.09, 0.01, 1.61, 0.93, 0.26 and 0.02 %.
+    let runs: Vec<Dimensionless> = SCALES
+        .iter()
+        .map(|&l| {
+            let rheology = format!(
+                r#"{{ kind = "mu_i_elastoplastic", grain_diameter = {} }}"#,
+                GRAIN_AT_5_CM * l / 0.05
+            );
+            let text = drucker_prager_scene(l, 0.5).replace(DRUCKER_PRAGER, &rheology);
+            assert!(text.contains("mu_i_elastoplastic"));
+            run_scene_at(l, &text)
+        })
+        .collect();
+    for (l, r) in SCALES.iter().zip(&runs) {
+        eprintln!("L = {l} m: {r:?}");
+    }
+    for (name, spread) in spreads(&runs) {
+        eprintln!("{name}: spread {:.2} %", 100.0 * spread);
+        assert!(
+            spread.is_finite() && spread < 0.03,
+            "{name} differs by {:.1} % over the four scales: {runs:?}",
+            100.0 * spread
+        );
+    }
+}
