@@ -374,6 +374,22 @@ fn drucker_prager_scene(l: Real, wall_past_foot: Real) -> String {
     text
 }
 
+/// Every dimensionless result of `runs` (one per scale of [`SCALES`]) within 3 % over the
+/// scales, each printed.
+fn assert_every_result_within_3_percent(runs: &[Dimensionless]) {
+    for (l, r) in SCALES.iter().zip(runs) {
+        eprintln!("L = {l} m: {r:?}");
+    }
+    for (name, spread) in spreads(runs) {
+        eprintln!("{name}: spread {:.2} %", 100.0 * spread);
+        assert!(
+            spread.is_finite() && spread < 0.03,
+            "{name} differs by {:.1} % over the four scales: {runs:?}",
+            100.0 * spread
+        );
+    }
+}
+
 #[test]
 fn the_elastic_plastic_material_holds_every_result_within_3_percent_over_four_decades() {
     // Froude similarity, on the wall 0.5 L past the foot where the flow reaches it while
@@ -386,17 +402,7 @@ fn the_elastic_plastic_material_holds_every_result_within_3_percent_over_four_de
         .iter()
         .map(|&l| run_scene_at(l, &drucker_prager_scene(l, 0.5)))
         .collect();
-    for (l, r) in SCALES.iter().zip(&runs) {
-        eprintln!("L = {l} m: {r:?}");
-    }
-    for (name, spread) in spreads(&runs) {
-        eprintln!("{name}: spread {:.2} %", 100.0 * spread);
-        assert!(
-            spread.is_finite() && spread < 0.03,
-            "{name} differs by {:.1} % over the four scales: {runs:?}",
-            100.0 * spread
-        );
-    }
+    assert_every_result_within_3_percent(&runs);
 }
 
 /// The grain diameter (m) of the elastic–plastic μ(I) scene at L = 0.05 m (the glass beads of
@@ -421,15 +427,5 @@ fn the_elastic_plastic_mu_i_material_holds_every_result_within_3_percent_with_d_
             run_scene_at(l, &text)
         })
         .collect();
-    for (l, r) in SCALES.iter().zip(&runs) {
-        eprintln!("L = {l} m: {r:?}");
-    }
-    for (name, spread) in spreads(&runs) {
-        eprintln!("{name}: spread {:.2} %", 100.0 * spread);
-        assert!(
-            spread.is_finite() && spread < 0.03,
-            "{name} differs by {:.1} % over the four scales: {runs:?}",
-            100.0 * spread
-        );
-    }
+    assert_every_result_within_3_percent(&runs);
 }

@@ -105,9 +105,6 @@ impl Rheology for DruckerPrager {
     fn max_viscosity(&self) -> Real {
         0.0
     }
-    fn is_inviscid(&self) -> bool {
-        false
-    }
     fn plasticity(&self) -> Option<Plasticity> {
         Some(Plasticity {
             friction: YieldFriction::Coulomb {

@@ -109,9 +109,6 @@ impl Rheology for ElastoplasticMuI {
     fn max_viscosity(&self) -> Real {
         0.0
     }
-    fn is_inviscid(&self) -> bool {
-        false
-    }
     fn plasticity(&self) -> Option<Plasticity> {
         Some(Plasticity {
             friction: YieldFriction::MuI {
