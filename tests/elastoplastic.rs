@@ -1,6 +1,7 @@
 //! The elastic–perfectly-plastic granular material (`kind = "drucker_prager"`, Bui, Fukagawa,
-//! Sako & Ohno 2008): a block stays where Coulomb says it stays, at rest and not creeping, and
-//! slides as a block where it slides; a heap fed slowly stands at φ.
+//! Sako & Ohno 2008) and the elastic–plastic μ(I) material (`kind = "mu_i_elastoplastic"`):
+//! a block stays where Coulomb says it stays, at rest and not creeping, and slides as a block
+//! where it slides; a heap fed slowly stands at the material's static angle.
 
 mod common;
 
@@ -59,6 +60,23 @@ fn largest_speed(solver: &Solver) -> Real {
 fn advance_to(solver: &mut Solver, t: Real) {
     while solver.time() < t - 1e-12 {
         solver.step(t - solver.time()).expect("step");
+    }
+}
+
+/// Asserts that from `t0` for `span` (s) no particle of the block moves faster than the rest
+/// criterion 10⁻³ √(g h), read every 0.1 s.
+fn assert_at_rest_over(solver: &mut Solver, t0: Real, span: Real) {
+    let limit = 1e-3 * (G * THICKNESS).sqrt();
+    let reads = (span / 0.1).round() as usize;
+    for k in 0..=reads {
+        advance_to(solver, t0 + 0.1 * k as Real);
+        let v = largest_speed(solver);
+        eprintln!("t = {:.1} s: largest speed {v:.2e} m/s", solver.time());
+        assert!(
+            v < limit,
+            "at t = {} s a particle moves at {v} m/s",
+            solver.time()
+        );
     }
 }
 
@@ -122,17 +140,7 @@ fn a_block_on_15_degrees_comes_to_rest_and_stays() {
     let start = centre_of_mass(s);
     advance_to(s, 2.0);
     let settled = centre_of_mass(s);
-    let limit = 1e-3 * (G * THICKNESS).sqrt();
-    for k in 0..=5 {
-        advance_to(s, 2.0 + 0.1 * k as Real);
-        let v = largest_speed(s);
-        eprintln!("t = {:.1} s: largest speed {v:.2e} m/s", s.time());
-        assert!(
-            v < limit,
-            "at t = {} s a particle moves at {v} m/s",
-            s.time()
-        );
-    }
+    assert_at_rest_over(s, 2.0, 0.5);
     // The slump moves the centre of mass by less than a spacing, and nothing after it.
     assert!(
         (settled - start).norm() < 0.005,
@@ -219,8 +227,7 @@ fn fitted_slope(points: &[(Real, Real)]) -> Real {
 fn a_heap_fed_slowly_against_a_wall_stands_at_the_friction_angle() {
     // A cohesionless Mohr–Coulomb material holds a free surface up to φ and flows on any
     // steeper one (the infinite slope: τ/σ = tan θ against tan φ), so a heap built by a slow
-    // stream stands at φ = 27°; the band is 2°. Its flank is read between a fifth and
-    // four fifths of its height, clear of the pile where the stream lands and of the toe.
+    // stream stands at φ = 27°; the band is 2°.
     // Measured: 0.0605 m high, the flank at 26.0°, the largest speed 2.2e-6 m/s at 5.5 s.
     //
     // Tension is set, not the material's default: without it the same heap is porous (its
@@ -228,7 +235,15 @@ fn a_heap_fed_slowly_against_a_wall_stands_at_the_friction_angle() {
     // arrangement), reaches the shelf, stands at 37° and still moves at 0.1 m/s at 5.5 s.
     // With tension a block on 40° lags Coulomb's by 17 %, which is why the default is
     // without.
-    let mut scene = common::scene(&heap_against_a_wall());
+    assert_heap_stands_at(&heap_against_a_wall(), 27.0);
+}
+
+/// Feeds the heap scene `toml`, and asserts that the heap's flank stands within 2° of
+/// `angle` (degrees), that the heap is dense and that it is at rest at 5.5 s. The flank is
+/// read between a fifth and four fifths of the heap's height, clear of the pile where the
+/// stream lands and of the toe.
+fn assert_heap_stands_at(toml: &str, angle_deg: Real) {
+    let mut scene = common::scene(toml);
     advance_to(&mut scene.solver, 5.5);
     let s = &scene.solver;
     let surface = free_surface(s, FACE, 0.6);
@@ -243,8 +258,8 @@ fn a_heap_fed_slowly_against_a_wall_stands_at_the_friction_angle() {
     // The heap is dense: its outline holds the particles' volume. Each column's top is its
     // highest particle's, so on a flank at φ the outline stands ½ · 2Δx · tan φ ≈ Δx/2 above
     // the mean surface over about 24 columns: 4 % of this heap's area; the toe's single
-    // layer and the landing pile's rough top add to it. Measured 8.7 %; 15 % bounds it and
-    // is far from the porous heap's factor 3.7.
+    // layer and the landing pile's rough top add to it. Measured 8.7 % (Drucker–Prager);
+    // 15 % bounds it and is far from the porous heap's factor 3.7.
     let p = s.particles();
     let volume: Real = (0..p.len())
         .filter(|&k| p.x[k].x > FACE)
@@ -263,7 +278,10 @@ fn a_heap_fed_slowly_against_a_wall_stands_at_the_friction_angle() {
         flank.len()
     );
     assert!(flank.len() >= 8, "the flank spans {} columns", flank.len());
-    assert!((angle - 27.0).abs() < 2.0, "the flank stands at {angle}°");
+    assert!(
+        (angle - angle_deg).abs() < 2.0,
+        "the flank stands at {angle}°"
+    );
     assert!(
         (outline / volume - 1.0).abs() < 0.15,
         "the outline {outline} m² against the particles' {volume} m²"
@@ -272,6 +290,20 @@ fn a_heap_fed_slowly_against_a_wall_stands_at_the_friction_angle() {
         v < 1e-3 * (G * height).sqrt(),
         "a particle still moves at {v} m/s"
     );
+}
+
+#[test]
+fn the_elastoplastic_mu_i_heap_stands_at_its_static_angle() {
+    // μ(I) at rest is μ_s: a free surface holds up to arctan μ_s = 20.9° (the default), with
+    // the material's own numerics (tension, density diffusion). Measured: 0.0517 m high, the
+    // flank at 21.4°, the outline 5.1 % above the particles' volume, 3.6e-5 m/s at 5.5 s.
+    let toml = heap_against_a_wall()
+        .replace(
+            r#"rheology = { kind = "drucker_prager", friction_angle = 27.0 }"#,
+            r#"rheology = { kind = "mu_i_elastoplastic" }"#,
+        )
+        .replace("tension = true\n", "");
+    assert_heap_stands_at(&toml, 20.9);
 }
 
 /// The steady strip of `talus validate`'s Bagnold case (a periodic layer h = 2 cm deep on 25°,
@@ -319,8 +351,8 @@ fn the_elastoplastic_mu_i_strip_takes_bagnolds_profile() {
     // (h^{3/2} − (h − z)^{3/2}), u_s = 1.093 m/s. The band at h/10 is the validation's for the
     // viscous μ(I) at that resolution, 10 % of u_s RMS over the layers (the viscous μ(I)
     // reaches 5 %). The layers' speeds are averaged over 8–12 s, where the flow is steady but
-    // single samples scatter (9–14 % measured one by one); measured 9.2 %. Without tension and diffusion the
-    // layer dilates, loses its pressure and with it its friction, and runs away.
+    // single samples scatter (9–14 % measured one by one); measured 9.6 %. Without tension and
+    // diffusion the layer dilates, loses its pressure and with it its friction, and runs away.
     let mut scene = common::scene(&bagnold_strip());
     let (h, dx, theta): (Real, Real, Real) = (0.02, 0.002, 25f64.to_radians());
     let mu_i = talus::sph::rheology::MuI::default();
@@ -356,9 +388,10 @@ fn the_elastoplastic_mu_i_strip_takes_bagnolds_profile() {
 fn with_tension_and_density_diffusion_a_block_slides_as_coulombs_and_rests() {
     // With tension alone the block on 40° lags Coulomb's by 17 %: its pressure rings through
     // zero and the bed friction, which counts tension as zero, rectifies the swings. The
-    // density diffusion smooths them away: measured +0.39 % (band 3 %); the block on 15° is
-    // then at rest within 5e-5 m/s from 2 s on (the rest criterion 10⁻³ √(g h) = 0.50 mm/s),
-    // where the diffusion is switched off by the shear-rate gate.
+    // density diffusion smooths them away: measured +0.21 % (band 3 %); the block on 15° is
+    // then at rest within 2.1e-14 m/s from 2 s on (the rest criterion 10⁻³ √(g h) =
+    // 0.50 mm/s), where an elastic–plastic material is not diffused (below yield, or not
+    // shearing).
     let with = |angle| {
         block_on_slope(angle).replace(
             "sound_speed = 60.0",
@@ -367,18 +400,27 @@ fn with_tension_and_density_diffusion_a_block_slides_as_coulombs_and_rests() {
     };
     assert_slides_as_coulombs_block(&with(40.0));
     let mut scene = common::scene(&with(15.0));
-    let limit = 1e-3 * (G * THICKNESS).sqrt();
-    for k in 0..=5 {
-        advance_to(&mut scene.solver, 2.0 + 0.1 * k as Real);
-        let v = largest_speed(&scene.solver);
-        eprintln!(
-            "t = {:.1} s: largest speed {v:.2e} m/s",
-            scene.solver.time()
-        );
-        assert!(
-            v < limit,
-            "at t = {} s a particle moves at {v} m/s",
-            scene.solver.time()
-        );
-    }
+    assert_at_rest_over(&mut scene.solver, 2.0, 0.5);
+}
+
+#[test]
+fn the_elastoplastic_mu_i_block_slides_as_coulombs_and_comes_to_rest() {
+    // The block scene with `mu_i_elastoplastic` and its own numerics (tension, density
+    // diffusion). On 40° the bed's Coulomb friction sets the slide (band 3 %). On 15° its end
+    // faces slump towards arctan μ_s = 20.9° more slowly than a rate-independent material's,
+    // μ(I) rising only with the slumping rate: measured 1.2 mm/s at 2–2.5 s, 8.5e-11 m/s at
+    // 4 s; on 40° +0.81 %. Rest is asserted from 4 s on, and that it stays.
+    let mu_i = |angle| {
+        block_on_slope(angle).replace(
+            r#"rheology = { kind = "drucker_prager", friction_angle = 27.0 }"#,
+            r#"rheology = { kind = "mu_i_elastoplastic" }"#,
+        )
+    };
+    assert_slides_as_coulombs_block(&mu_i(40.0));
+    let mut scene = common::scene(&mu_i(15.0));
+    advance_to(&mut scene.solver, 4.0);
+    let settled = centre_of_mass(&scene.solver);
+    assert_at_rest_over(&mut scene.solver, 4.0, 1.0);
+    let after = (centre_of_mass(&scene.solver) - settled).norm();
+    assert!(after < 1e-5, "the centre of mass moved {after} m after 4 s");
 }

@@ -413,8 +413,8 @@ const GRAIN_AT_5_CM: Real = 0.53e-3;
 fn the_elastic_plastic_mu_i_material_holds_every_result_within_3_percent_with_d_scaled() {
     // As the Drucker–Prager test above, with μ(I) as the yield and d ∝ L (0.53 mm at
     // L = 0.05 m, 0.53 m at 50 m); its numerics defaults add tension and the density
-    // diffusion, whose δ h c scales as L^{3/2} and whose shear gate as 1/√L, as Froude
-    // similarity asks. Measured: 0.00, 0.09, 0.01, 1.61, 0.93, 0.26 and 0.02 %.
+    // diffusion, whose δ h c scales as L^{3/2} and whose weights' rate √(g/h) as 1/√L, as
+    // Froude similarity asks. Measured: 0.00, 0.33, 0.00, 0.23, 0.12, 0.00 and 0.03 %.
     let runs: Vec<Dimensionless> = SCALES
         .iter()
         .map(|&l| {

@@ -78,9 +78,9 @@ pub struct Numerics {
     /// dρₐ/dt += δ h c Σᵦ 2 (ρᵦ − ρₐ − ρ₀ g·(xᵦ − xₐ)/c²) (xᵦ − xₐ)·∇ₐWₐᵦ Vᵦ/|xᵦ − xₐ|².
     /// It smooths the particle-scale pressure noise of weakly compressible SPH, which a yield
     /// or a bed friction that counts tension as zero rectifies into extra friction. An
-    /// elastic–plastic material is diffused only where it shears (γ̇ h above the rest
-    /// criterion 10⁻³ √(g h)), so that a deposit at rest stays at rest (dimensionless, in
-    /// [0, 1]). Default 0 (none); 1 for `mu_i_elastoplastic` ([`Numerics::resolve_for`]).
+    /// elastic–plastic material is diffused only where it flows (pairs on the yield surface,
+    /// weighted by the lesser γ̇/√(g/h), at most 1), so that a deposit at rest stays at rest
+    /// (dimensionless, in [0, 1]). Default 0 (none); 1 for `mu_i_elastoplastic` ([`Numerics::resolve_for`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub density_diffusion: Option<Real>,
     /// The guard of last resort: a particle that ends a step behind a wall, or closer to it than

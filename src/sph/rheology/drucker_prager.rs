@@ -168,6 +168,15 @@ impl Plasticity {
         }
     }
 
+    /// Whether the deviatoric stress `s` lies on the yield surface at `pressure` (Pa) and
+    /// `shear_rate` (1/s), to 1 % of its radius (the return was made at the previous step's
+    /// pressure and shear rate); a state without pressure always does.
+    pub fn is_at_yield(&self, s: [Real; 2], pressure: Real, shear_rate: Real) -> bool {
+        let p = pressure.max(0.0);
+        let r = (s[0] * s[0] + s[1] * s[1]).sqrt();
+        r >= 0.99 * (p + self.cohesion) * self.friction.mu(p, shear_rate)
+    }
+
     /// The Jaumann rate ṡ = 2G ε̇′ + ω s − s ω (Pa/s) of the deviatoric stress `s` (sxx = −szz,
     /// sxz) under the velocity gradient (∂ux/∂x, ∂ux/∂z, ∂uz/∂x, ∂uz/∂z) (1/s), with 2G (Pa).
     #[inline(always)]
@@ -205,6 +214,16 @@ mod tests {
             p.advance([5.0, 5.0], [0.0, 0.0], 1.0, -10.0, 0.0),
             [0.0, 0.0]
         );
+    }
+
+    #[test]
+    fn a_returned_state_is_at_yield_and_an_elastic_one_is_not() {
+        let p = law();
+        let returned = p.advance([0.0, 0.0], [3000.0, 4000.0], 1.0, 1000.0, 5.0);
+        assert!(p.is_at_yield(returned, 1000.0, 5.0));
+        assert!(!p.is_at_yield([20.0, 5.0], 1000.0, 0.0));
+        // Without pressure a cohesionless material has no strength: any state is at yield.
+        assert!(p.is_at_yield([0.0, 0.0], -10.0, 0.0));
     }
 
     #[test]

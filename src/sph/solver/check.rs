@@ -306,6 +306,9 @@ impl Solver {
         if self.plastic.is_some() {
             retain(&mut self.deviatoric, &keep);
         }
+        if !self.flowing.is_empty() {
+            retain(&mut self.flowing, &keep);
+        }
     }
 }
 

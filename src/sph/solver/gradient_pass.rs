@@ -72,6 +72,17 @@ impl Solver {
         self.rates.resize(n, Rates::default());
         // Written only for an elastic–plastic material, but zipped with the others always.
         self.deviatoric_rate.resize(n, [0.0; 2]);
+        // An elastic–plastic material's pairs are diffused with weights from the last step
+        // (see below), which this pass writes for the next. Below yield, or at a deposit's
+        // limit equilibrium, the density is part of an elastic solid's equilibrium, which the
+        // diffusion's reference, a fluid at rest, is not: a deposit diffused there keeps
+        // moving (a block on 15° at 1–2 mm/s for as long as it was run). Gated only by yield,
+        // by a hard shear-rate threshold, or by a particle's own flag rather than the pair's,
+        // the deposit kept moving or the heap packed 24 % closer than its densities said.
+        let diffusion_on = self.numerics.density_diffusion() > 0.0 && self.plastic.is_some();
+        self.flowing.resize(if diffusion_on { n } else { 0 }, 0.0);
+        self.flowing_next.resize(n, 0.0);
+        let flowing = &self.flowing;
         let (cells, particles, pressure) = (&self.cells, &self.particles, &self.pressure);
         let (plastic, deviatoric) = (self.plastic, &self.deviatoric);
         let grad_table = &self.grad_table;
@@ -81,7 +92,9 @@ impl Solver {
         let nu_cap = self.nu_cap;
         // δ h c of the density diffusion term.
         let diffusion = self.numerics.density_diffusion() * self.numerics.h() * self.eos.c;
-        let shear_gate = 1e-3 * (self.gravity.norm() / self.numerics.h()).sqrt();
+        // The shear rate of full diffusion, √(g/h): a flow's rate at the scale of a smoothing
+        // length, the same under Froude similarity.
+        let full_rate = (self.gravity.norm() / self.numerics.h()).sqrt();
         let rho_g = self.gravity * (self.eos.rho0 / (self.eos.c * self.eos.c));
         let (max_nu, capped) = self
             .stress
@@ -89,8 +102,9 @@ impl Solver {
             .with_min_len(MIN_CHUNK)
             .zip(self.rates.par_iter_mut())
             .zip(self.deviatoric_rate.par_iter_mut())
+            .zip(self.flowing_next.par_iter_mut())
             .enumerate()
-            .map(|(i, ((stress, rates), rate))| {
+            .map(|(i, (((stress, rates), rate), flows))| {
                 let (ui, rhoi) = (particles.u[i], particles.rho[i]);
                 let mut drho = 0.0;
                 let mut diffused = 0.0;
@@ -106,10 +120,15 @@ impl Solver {
                     // Eq. 5: dρₐ/dt = Σᵦ mᵦ (uₐ − uᵦ)·∇ₐWₐᵦ
                     drho -= mj * uji.dot(&gw);
                     if diffusion > 0.0 {
+                        let w = if plastic.is_none() {
+                            1.0
+                        } else {
+                            flowing[i].min(flowing[j])
+                        };
                         // ψₐᵦ·∇ₐWₐᵦ with xᵦ − xₐ = −r: −2 (ρᵦ − ρₐ + ρ₀ g·r/c²) r·∇ₐW/r².
                         let rhoj = particles.rho[j];
                         let excess = rhoj - rhoi + rho_g.dot(&r);
-                        diffused -= 2.0 * excess * r.dot(&gw) / r2 * (mj / rhoj);
+                        diffused -= w * 2.0 * excess * r.dot(&gw) / r2 * (mj / rhoj);
                     }
                     if VISCOUS {
                         let vj = mj / particles.rho[j];
@@ -146,15 +165,21 @@ impl Solver {
                         *stress = stress_from_gradient(g, rheology, pressure[i], ui, rhoi, nu_cap);
                     }
                 }
-                // An elastic–plastic material is diffused only where it shears: where the
-                // velocity across a smoothing length, γ̇ h, exceeds the rest criterion
-                // 10⁻³ √(g h). A deposit at rest stays exactly where its elastic
-                // equilibrium holds it, which a diffused density would keep moving.
-                let diffuses =
-                    diffusion > 0.0 && (plastic.is_none() || stress.shear_rate > shear_gate);
-                if diffuses {
+                if diffusion > 0.0 {
                     drho += diffusion * diffused;
                 }
+                // The weight of this particle's diffusion in the next step: an elastic–plastic
+                // material is diffused where it flows, on its yield surface (or without
+                // pressure), in proportion to its shear rate up to √(g/h). A pair is weighted
+                // by the lesser of its two, which keeps the diffusion conservative.
+                *flows = if diffusion_on
+                    && plastic.is_some_and(|(law, _)| {
+                        law.is_at_yield(deviatoric[i], pressure[i], stress.shear_rate)
+                    }) {
+                    (stress.shear_rate / full_rate).min(1.0)
+                } else {
+                    0.0
+                };
                 drho += wall_model.density_rate(contacts.get(i), ui, rhoi);
                 *rates = Rates {
                     drho,
@@ -169,6 +194,9 @@ impl Solver {
                 )
             })
             .reduce(|| (0.0, 0), |a, b| (a.0.max(b.0), a.1 + b.1));
+        if diffusion_on {
+            std::mem::swap(&mut self.flowing, &mut self.flowing_next);
+        }
         PassOne { max_nu, capped }
     }
 }

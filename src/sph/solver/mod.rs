@@ -167,6 +167,11 @@ pub struct Solver {
     deviatoric: Vec<[Real; 2]>,
     /// Its Jaumann rate from pass 1 (Pa/s); the reordering's buffer between steps.
     deviatoric_rate: Vec<[Real; 2]>,
+    /// Whether each particle of a diffused elastic–plastic material flowed in the last step
+    /// (pass 1 writes it for the next step's density diffusion), in particle order.
+    flowing: Vec<Real>,
+    /// Pass 1's output of it, and the reordering's buffer.
+    flowing_next: Vec<Real>,
     /// The fastest wave (m/s), for the acoustic limit: c, or the longitudinal elastic wave
     /// √((K + G)/ρ₀) = c √(1 + G/K) of an elastic–plastic material.
     wave_speed: Real,
@@ -253,6 +258,8 @@ impl Solver {
             plastic,
             deviatoric: Vec::new(),
             deviatoric_rate: Vec::new(),
+            flowing: Vec::new(),
+            flowing_next: Vec::new(),
             wave_speed,
         };
         solver.smallest_step = solver.guards.min_step_ratio * solver.initial_limits().dt();
@@ -398,6 +405,7 @@ impl Solver {
             + self.scratch.heap_bytes()
             + self.scratch_real.capacity() * 8
             + (self.deviatoric.capacity() + self.deviatoric_rate.capacity()) * 16
+            + (self.flowing.capacity() + self.flowing_next.capacity()) * 8
     }
 
     /// The deviatoric stress state (sxx = −szz, sxz) of each particle (Pa), in particle order,

@@ -27,6 +27,9 @@ pub struct SolverState {
     /// the particles' order; empty otherwise. Always written: postcard is not
     /// self-describing, so a field skipped when empty could not be read back.
     deviatoric: Vec<[Real; 2]>,
+    /// Its density diffusion's weight of each particle from the last step (in [0, 1]), in the
+    /// particles' order; empty when nothing is diffused. Always written, as `deviatoric`.
+    flowing: Vec<Real>,
 }
 
 impl SolverState {
@@ -81,6 +84,14 @@ impl Solver {
             } else {
                 Vec::new()
             },
+            // One entry per particle, as the deviatoric stress: those placed since not flowing.
+            flowing: if self.flowing.is_empty() {
+                Vec::new()
+            } else {
+                let mut f = self.flowing.clone();
+                f.resize(self.particles.len(), 0.0);
+                f
+            },
         }
     }
 
@@ -127,6 +138,7 @@ impl Solver {
         });
         self.last_max_acc = state.last_max_acc;
         self.deviatoric = state.deviatoric;
+        self.flowing = state.flowing;
         // A hydrograph's inlet moves at the speed of the time it is at.
         if let Some(f) = self.inflow.as_mut() {
             f.set_time(self.time);
