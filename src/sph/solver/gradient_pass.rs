@@ -72,8 +72,8 @@ impl Solver {
         self.rates.resize(n, Rates::default());
         // Written only for an elastic–plastic material, but zipped with the others always.
         self.deviatoric_rate.resize(n, [0.0; 2]);
-        // An elastic–plastic material's pairs are diffused with weights from the last step
-        // (see below), which this pass writes for the next. Below yield, or at a deposit's
+        // An elastic–plastic material's pairs are diffused with weights from the last step,
+        // written after this pass for the next (see there). Below yield, or at a deposit's
         // limit equilibrium, the density is part of an elastic solid's equilibrium, which the
         // diffusion's reference, a fluid at rest, is not: a deposit diffused there keeps
         // moving (a block on 15° at 1–2 mm/s for as long as it was run). Gated only by yield,
@@ -81,7 +81,6 @@ impl Solver {
         // the deposit kept moving or the heap packed 24 % closer than its densities said.
         let diffusion_on = self.numerics.density_diffusion() > 0.0 && self.plastic.is_some();
         self.flowing.resize(if diffusion_on { n } else { 0 }, 0.0);
-        self.flowing_next.resize(n, 0.0);
         let flowing = &self.flowing;
         let (cells, particles, pressure) = (&self.cells, &self.particles, &self.pressure);
         let (plastic, deviatoric) = (self.plastic, &self.deviatoric);
@@ -102,9 +101,8 @@ impl Solver {
             .with_min_len(MIN_CHUNK)
             .zip(self.rates.par_iter_mut())
             .zip(self.deviatoric_rate.par_iter_mut())
-            .zip(self.flowing_next.par_iter_mut())
             .enumerate()
-            .map(|(i, (((stress, rates), rate), flows))| {
+            .map(|(i, ((stress, rates), rate))| {
                 let (ui, rhoi) = (particles.u[i], particles.rho[i]);
                 let mut drho = 0.0;
                 let mut diffused = 0.0;
@@ -168,18 +166,6 @@ impl Solver {
                 if diffusion > 0.0 {
                     drho += diffusion * diffused;
                 }
-                // The weight of this particle's diffusion in the next step: an elastic–plastic
-                // material is diffused where it flows, on its yield surface (or without
-                // pressure), in proportion to its shear rate up to √(g/h). A pair is weighted
-                // by the lesser of its two, which keeps the diffusion conservative.
-                *flows = if diffusion_on
-                    && plastic.is_some_and(|(law, _)| {
-                        law.is_at_yield(deviatoric[i], pressure[i], stress.shear_rate)
-                    }) {
-                    (stress.shear_rate / full_rate).min(1.0)
-                } else {
-                    0.0
-                };
                 drho += wall_model.density_rate(contacts.get(i), ui, rhoi);
                 *rates = Rates {
                     drho,
@@ -194,7 +180,25 @@ impl Solver {
                 )
             })
             .reduce(|| (0.0, 0), |a, b| (a.0.max(b.0), a.1 + b.1));
-        if diffusion_on {
+        if diffusion_on && let Some((law, _)) = plastic {
+            // The weight of each particle's diffusion in the next step: an elastic–plastic
+            // material is diffused where it flows, on its yield surface (or without
+            // pressure), in proportion to its shear rate up to √(g/h). A pair is weighted by
+            // the lesser of its two, which keeps the diffusion conservative.
+            let stress = &self.stress;
+            self.flowing_next.resize(n, 0.0);
+            self.flowing_next
+                .par_iter_mut()
+                .with_min_len(MIN_CHUNK)
+                .enumerate()
+                .for_each(|(i, w)| {
+                    let gamma = stress[i].shear_rate;
+                    *w = if law.is_at_yield(deviatoric[i], pressure[i], gamma) {
+                        (gamma / full_rate).min(1.0)
+                    } else {
+                        0.0
+                    };
+                });
             std::mem::swap(&mut self.flowing, &mut self.flowing_next);
         }
         PassOne { max_nu, capped }

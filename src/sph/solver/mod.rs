@@ -167,10 +167,11 @@ pub struct Solver {
     deviatoric: Vec<[Real; 2]>,
     /// Its Jaumann rate from pass 1 (Pa/s); the reordering's buffer between steps.
     deviatoric_rate: Vec<[Real; 2]>,
-    /// Whether each particle of a diffused elastic–plastic material flowed in the last step
-    /// (pass 1 writes it for the next step's density diffusion), in particle order.
+    /// The density diffusion's weight in [0, 1] of each particle of a diffused elastic–plastic
+    /// material: how much it flowed in the last step (written after pass 1 for the next), in
+    /// particle order; empty when nothing is diffused.
     flowing: Vec<Real>,
-    /// Pass 1's output of it, and the reordering's buffer.
+    /// The weights being written, and the reordering's buffer.
     flowing_next: Vec<Real>,
     /// The fastest wave (m/s), for the acoustic limit: c, or the longitudinal elastic wave
     /// √((K + G)/ρ₀) = c √(1 + G/K) of an elastic–plastic material.
