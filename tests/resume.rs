@@ -211,11 +211,13 @@ fn a_granular_run_stopped_twice_and_resumed_ends_as_the_run_in_one_go() {
 #[test]
 fn an_elastic_plastic_run_resumes_with_its_stress_state_to_the_same_end() {
     // The Drucker–Prager material's deviatoric stress is a state of each particle: the
-    // checkpoint carries it, or the resumed run would start unstressed and end elsewhere.
+    // checkpoint carries it, or the resumed run would start unstressed and end elsewhere. (The
+    // shipped granular slope's `mu_i_elastoplastic`, which the other tests here resume, also
+    // carries its density diffusion's weights.)
     let tmp = tempfile::tempdir().unwrap();
     let granular = granular_scenario(tmp.path());
     let text = std::fs::read_to_string(&granular).unwrap().replace(
-        "rheology = { kind = \"mohr_coulomb\", friction_angle = 27.0, cohesion = 0.0, critical_speed = 0.2, zeta_max_rest = 150.0, zeta_max_flow = 0.5 }",
+        "rheology = { kind = \"mu_i_elastoplastic\" }",
         "rheology = { kind = \"drucker_prager\", friction_angle = 27.0 }",
     );
     assert!(text.contains("drucker_prager"));
