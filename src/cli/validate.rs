@@ -49,7 +49,9 @@ pub struct ValidateArgs {
     /// stop with a named cause (docs/stress.md).
     #[arg(long)]
     pub stress: bool,
-    /// Report directory. Default: validation/quick, validation/full or validation/stress.
+    /// Report directory. Default: validation/quick, validation/full or validation/stress; for
+    /// one `--case` of the full set, validation/full/CASE (the committed layout: each case's
+    /// report remade on its own when its code changes).
     #[arg(short, long)]
     pub out: Option<PathBuf>,
     /// Worker threads in all, shared by the `--jobs`; 0 uses all cores.
@@ -57,7 +59,7 @@ pub struct ValidateArgs {
     pub threads: usize,
     /// Only this case of the set (repeat for several), e.g. `flume_weirs`. The quick set:
     /// bagnold, paper_film, dam_break, depth_averaged, stream_on_wall; the full set adds
-    /// flume_slopes, flume_weirs and flume_options; the stress set's are listed in
+    /// flume_slopes, flume_weirs, flume_options and hand_over; the stress set's are listed in
     /// docs/stress.md.
     #[arg(long = "case")]
     pub cases: Vec<String>,
@@ -86,11 +88,15 @@ pub struct ValidateArgs {
 /// [`CliError::Stopped`].
 pub fn validate(args: ValidateArgs) -> Result<(), CliError> {
     let dir = args.out.unwrap_or_else(|| {
-        PathBuf::from("validation").join(match (args.stress, args.quick) {
+        let set = PathBuf::from("validation").join(match (args.stress, args.quick) {
             (true, _) => "stress",
             (false, true) => "quick",
             (false, false) => "full",
-        })
+        });
+        match args.cases.as_slice() {
+            [case] if !args.stress && !args.quick => set.join(case),
+            _ => set,
+        }
     });
     let options = ValidateOptions {
         full: !args.quick,

@@ -85,10 +85,10 @@ enum FlumeModel {
     /// P = P₀ + c²(ρ − ρ₀) with P₀ = 0 and no clamp, so that a sheared, dilating particle
     /// arrangement is pulled back together; the yield stress still counts tension as zero.
     MohrCoulombTension,
-    /// The elastic–perfectly-plastic material (Drucker–Prager matched to φ = 27°) on the
-    /// Coulomb bed, with its own numerics defaults: the candidate granular default at every
-    /// scale.
-    DruckerPragerCoulombBed,
+    /// The elastic–plastic material with μ(I) as its yield (`mu_i_elastoplastic`, its
+    /// defaults: Jop et al.'s glass beads) on the Coulomb bed, with its own numerics defaults:
+    /// the granular model the README recommends at every scale, beside Table 1's.
+    MuIElastoplasticCoulombBed,
 }
 
 impl FlumeModel {
@@ -100,16 +100,16 @@ impl FlumeModel {
             Self::MohrCoulombSideWalls => "mc_coulomb_bed_side_walls",
             Self::MuISideWalls => "mu_i_side_walls",
             Self::MohrCoulombTension => "mc_coulomb_bed_tension",
-            Self::DruckerPragerCoulombBed => "dp_coulomb_bed",
+            Self::MuIElastoplasticCoulombBed => "mu_i_elastoplastic_coulomb_bed",
         }
     }
 
     /// The window (s) over which the run's 1 cm weir is assessed; the run ends with it. With
     /// tension the stream is dense and slow (its front moves at about 0.4 m/s) and reaches the
-    /// weir, 1.6 m down the bed, after about 4 s.
+    /// weir, 1.6 m down the bed, after about 4 s; so is the elastic–plastic material's.
     fn window(self) -> [Real; 2] {
         match self {
-            Self::MohrCoulombTension | Self::DruckerPragerCoulombBed => TENSION_WINDOW,
+            Self::MohrCoulombTension | Self::MuIElastoplasticCoulombBed => TENSION_WINDOW,
             _ => FLUME_WINDOW,
         }
     }
@@ -138,7 +138,7 @@ impl FlumeModel {
             Self::MohrCoulombSideWalls => "Coulomb bed, side walls",
             Self::MuISideWalls => "μ(I), side walls",
             Self::MohrCoulombTension => "Coulomb bed, with the EOS's tension",
-            Self::DruckerPragerCoulombBed => "Drucker–Prager, Coulomb bed",
+            Self::MuIElastoplasticCoulombBed => "elastic–plastic μ(I), Coulomb bed",
         }
     }
 
@@ -154,8 +154,8 @@ impl FlumeModel {
             Self::MohrCoulombTension => {
                 "paper's Mohr–Coulomb, Coulomb bed δ = 27°, with the EOS's tension (Eq. 15 unclamped; the yield counts tension as zero)"
             }
-            Self::DruckerPragerCoulombBed => {
-                "elastic–plastic Drucker–Prager φ = 27° (its numerics defaults: measured wall gradient, no density filter, a = 0.1), Coulomb bed δ = 27°"
+            Self::MuIElastoplasticCoulombBed => {
+                "elastic–plastic μ(I) (Jop et al. beads: arctan μ_s = 20.9°, arctan μ₂ = 32.76°, d = 0.53 mm; its numerics defaults: tension, density diffusion δ = 1, measured wall gradient, no density filter, a = 0.1), Coulomb bed δ = 27°"
             }
         }
         .to_string()
@@ -224,9 +224,7 @@ fn flume(
     let (length, drop) = (2.0 * theta.cos(), 2.0 * theta.sin());
     let rheology = match model {
         FlumeModel::MuISideWalls => "{ kind = \"mu_i\" }".to_string(),
-        FlumeModel::DruckerPragerCoulombBed => {
-            "{ kind = \"drucker_prager\", friction_angle = 27.0 }".to_string()
-        }
+        FlumeModel::MuIElastoplasticCoulombBed => "{ kind = \"mu_i_elastoplastic\" }".to_string(),
         _ => "{ kind = \"mohr_coulomb\", friction_angle = 27.0, cohesion = 0.0, critical_speed = 0.2, zeta_max_rest = 150.0, zeta_max_flow = 0.5 }".to_string(),
     };
     let bed = match model {

@@ -1,5 +1,6 @@
 //! The 1 cm weir at 30° under each model option: one row each of the approach flow, ρv², the
-//! peak pressure and k (Figs. 6–7 drawn for the Coulomb bed, with and without tension).
+//! peak pressure and k (Figs. 6–7 drawn for the Coulomb bed, with and without tension, and
+//! for the elastic–plastic μ(I) material).
 
 use super::super::jobs::Ran;
 use super::super::{Check, ValidateError, Validator};
@@ -14,7 +15,7 @@ const MODELS: [FlumeModel; 6] = [
     FlumeModel::MohrCoulombSideWalls,
     FlumeModel::MuISideWalls,
     FlumeModel::MohrCoulombTension,
-    FlumeModel::DruckerPragerCoulombBed,
+    FlumeModel::MuIElastoplasticCoulombBed,
 ];
 
 /// What the paper reports of its 1 cm weir, every row's reference.
@@ -121,7 +122,7 @@ impl Validator {
     }
 
     /// The row of `model` from its run `ran`; for the Coulomb bed with and without tension,
-    /// Figs. 6–7's rows and plots first.
+    /// and for the elastic–plastic μ(I) material, Figs. 6–7's rows and plots first.
     fn option_row(
         &mut self,
         model: FlumeModel,
@@ -144,7 +145,9 @@ impl Validator {
         };
         if matches!(
             model,
-            FlumeModel::MohrCoulombCoulombBed | FlumeModel::MohrCoulombTension
+            FlumeModel::MohrCoulombCoulombBed
+                | FlumeModel::MohrCoulombTension
+                | FlumeModel::MuIElastoplasticCoulombBed
         ) {
             self.weir_profile_and_pressure(&ran, model, &options, a.rest_speed_m_s)?;
         }

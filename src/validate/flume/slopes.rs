@@ -18,7 +18,7 @@ const SLOPES: [Real; 5] = [29.0, 30.0, 31.0, 32.0, 33.0];
 const MODELS: [(FlumeModel, [Real; 2]); 3] = [
     (FlumeModel::MohrCoulombCoulombBed, SLOPES_WINDOW),
     (FlumeModel::MohrCoulombTension, TENSION_WINDOW),
-    (FlumeModel::DruckerPragerCoulombBed, TENSION_WINDOW),
+    (FlumeModel::MuIElastoplasticCoulombBed, TENSION_WINDOW),
 ];
 
 /// A slope's flow at the station: (slope, depth at rest density, mean speed along the bed).

@@ -14,13 +14,22 @@ const HEIGHTS: [Real; 5] = [0.005, 0.01, 0.015, 0.02, 0.03];
 /// so that the two jobs end together; the headline model's runs keep their names.
 const MODELS: [FlumeModel; 3] = [
     FlumeModel::MohrCoulombTension,
-    FlumeModel::DruckerPragerCoulombBed,
+    FlumeModel::MuIElastoplasticCoulombBed,
     FlumeModel::MohrCoulombCoulombBed,
 ];
 
 /// A weir's dead zone: (h_obs, mean length over the model's window, its standard deviation,
-/// the largest length of the run), all in m.
-type Lengths = (Real, Real, Real, Real);
+/// the largest length of the run, the mean length over the half second before the window),
+/// all in m.
+type Lengths = (Real, Real, Real, Real, Real);
+
+/// How long before the window's start the earlier mean of a dead zone is taken (s): with the
+/// window's own half second it spans the run's last second, over which the paper's Fig. 5
+/// asks L to be steady.
+const EARLIER: Real = 0.5;
+
+/// A steady dead zone changes by less than this share over the run's last second.
+const STEADY_CHANGE: Real = 0.05;
 
 /// Every run: each of `MODELS` at every height of `HEIGHTS`.
 fn weir_runs(numerics: FlumeNumerics) -> Vec<(String, String)> {
@@ -60,15 +69,20 @@ fn weir_lengths(
             .first()
             .and_then(|s| s.assessment.as_ref())
             .map_or(Real::NAN, |a| a.dead_zone_max_length_m);
-        let window: Vec<Real> = ran
+        let series = ran
             .table("flume_weirs", "dead_zones.csv")?
-            .pairs("t_s", "w1_length_m")
-            .into_iter()
-            .filter(|&(t, _)| t >= w0 && t <= w1)
-            .map(|(_, l)| l)
-            .collect();
-        let (mean, sd) = mean_sd(&window);
-        lengths.push((h_obs, mean, sd, largest));
+            .pairs("t_s", "w1_length_m");
+        let within = |a: Real, b: Real| -> Vec<Real> {
+            series
+                .iter()
+                .filter(|&&(t, _)| t >= a && t <= b)
+                .map(|&(_, l)| l)
+                .collect()
+        };
+        let (mean, sd) = mean_sd(&within(w0, w1));
+        // Strictly before the window, so that no sample counts in both means.
+        let earlier = mean_sd(&within(w0 - EARLIER, w0 - 1e-9)).0;
+        lengths.push((h_obs, mean, sd, largest, earlier));
     }
     Ok(lengths)
 }
@@ -87,7 +101,7 @@ fn weirs_row(model: FlumeModel, numerics: FlumeNumerics, lengths: &[Lengths]) ->
         reference: "the paper: L grows with h_obs".into(),
         result: lengths
             .iter()
-            .map(|(h, l, sd, max)| {
+            .map(|(h, l, sd, max, _)| {
                 format!(
                     "{:.0} mm: {:.1} ± {:.1} cm (largest {:.1})",
                     1000.0 * h,
@@ -105,9 +119,51 @@ fn weirs_row(model: FlumeModel, numerics: FlumeNumerics, lengths: &[Lengths]) ->
     }
 }
 
+/// Whether Fig. 5 under `model` was read at a steady state: each weir's mean L over the window
+/// against its mean over the half second before, the two spanning the run's last second.
+/// Reported, not banded: the runs end at a fixed time, whether or not L has settled.
+fn steadiness_row(model: FlumeModel, numerics: FlumeNumerics, lengths: &[Lengths]) -> Check {
+    let [w0, w1] = model.window();
+    let change = |&(_, l, _, _, earlier): &Lengths| l / earlier - 1.0;
+    let steady = lengths.iter().all(|w| change(w).abs() < STEADY_CHANGE);
+    Check {
+        case: "flume_weirs".into(),
+        quantity: format!(
+            "change of the dead-zone length over the run's last second: mean over {w0}–{w1} s against {}–{w0} s (Fig. 5 at steady state){}",
+            w0 - EARLIER,
+            model.which()
+        ),
+        reference: "a steady dead zone: no change".into(),
+        result: lengths
+            .iter()
+            .map(|w| {
+                format!(
+                    "{:.0} mm: {:.1} → {:.1} cm",
+                    1000.0 * w.0,
+                    100.0 * w.4,
+                    100.0 * w.1
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
+        difference: lengths
+            .iter()
+            .map(|w| format!("{:+.0} %", 100.0 * change(w)))
+            .collect::<Vec<_>>()
+            .join(", "),
+        band: format!(
+            "reported: steady when every weir's L changes by less than {:.0} % ({})",
+            100.0 * STEADY_CHANGE,
+            if steady { "steady" } else { "not steady" }
+        ),
+        pass: None,
+        options: model.options_at_weir(numerics),
+    }
+}
+
 impl Validator {
     /// The flume at 30° with weirs of several heights: dead-zone length against h_obs
-    /// (Fig. 5), one row and one line per model.
+    /// (Fig. 5) and how steady it was at the run's end, two rows and one line per model.
     pub(in crate::validate) fn flume_weirs(&mut self) -> Result<(), ValidateError> {
         let runs = weir_runs(self.flume);
         let mut results = self.run_all(&runs).into_iter();
@@ -120,13 +176,15 @@ impl Validator {
         for model in MODELS {
             let [w0, w1] = model.window();
             let lengths = weir_lengths(&mut results, model)?;
+            // Reversed below: the steadiness row follows its model's Fig. 5 row.
+            rows.push(steadiness_row(model, self.flume, &lengths));
             rows.push(weirs_row(model, self.flume, &lengths));
             series.push(Series::line(
                 format!("talus, {}, mean over {w0}–{w1} s", model.short()),
-                lengths.iter().map(|&(h, l, _, _)| (h, l)).collect(),
+                lengths.iter().map(|&(h, l, _, _, _)| (h, l)).collect(),
             ));
         }
-        // The headline model's row and line first, as before.
+        // The headline model's rows and line first, as before.
         rows.reverse();
         self.checks.extend(rows);
         series.reverse();
