@@ -6,6 +6,7 @@
 use super::viscous_step_key;
 use crate::math::Real;
 use crate::sph::params::ViscousStep;
+use crate::sph::rheology::ElastoplasticMuI;
 
 mod layers;
 mod options;
@@ -155,7 +156,14 @@ impl FlumeModel {
                 "paper's Mohr–Coulomb, Coulomb bed δ = 27°, with the EOS's tension (Eq. 15 unclamped; the yield counts tension as zero)"
             }
             Self::MuIElastoplasticCoulombBed => {
-                "elastic–plastic μ(I) (Jop et al. beads: arctan μ_s = 20.9°, arctan μ₂ = 32.76°, d = 0.53 mm; its numerics defaults: tension, density diffusion δ = 1, measured wall gradient, no density filter, a = 0.1), Coulomb bed δ = 27°"
+                // The material's own defaults, which the run's scenario leaves to it.
+                let m = ElastoplasticMuI::default();
+                return format!(
+                    "elastic–plastic μ(I) (Jop et al. beads: arctan μ_s = {}°, arctan μ₂ = {}°, d = {:.2} mm; its numerics defaults: tension, density diffusion δ = 1, measured wall gradient, no density filter, a = 0.1), Coulomb bed δ = 27°",
+                    m.static_angle,
+                    m.limit_angle,
+                    1000.0 * m.grain_diameter
+                );
             }
         }
         .to_string()

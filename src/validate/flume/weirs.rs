@@ -18,10 +18,20 @@ const MODELS: [FlumeModel; 3] = [
     FlumeModel::MohrCoulombCoulombBed,
 ];
 
-/// A weir's dead zone: (h_obs, mean length over the model's window, its standard deviation,
-/// the largest length of the run, the mean length over the half second before the window),
-/// all in m.
-type Lengths = (Real, Real, Real, Real, Real);
+/// A weir's dead zone under one model, all in m.
+#[derive(Clone, Copy, Debug)]
+struct Lengths {
+    /// The weir's height h_obs.
+    h_obs: Real,
+    /// Mean length over the model's window.
+    mean: Real,
+    /// Its standard deviation over the window's samples.
+    sd: Real,
+    /// The largest length of the run.
+    largest: Real,
+    /// Mean length over the half second before the window ([`EARLIER`]).
+    earlier: Real,
+}
 
 /// How long before the window's start the earlier mean of a dead zone is taken (s): with the
 /// window's own half second it spans the run's last second, over which the paper's Fig. 5
@@ -82,7 +92,13 @@ fn weir_lengths(
         let (mean, sd) = mean_sd(&within(w0, w1));
         // Strictly before the window, so that no sample counts in both means.
         let earlier = mean_sd(&within(w0 - EARLIER, w0 - 1e-9)).0;
-        lengths.push((h_obs, mean, sd, largest, earlier));
+        lengths.push(Lengths {
+            h_obs,
+            mean,
+            sd,
+            largest,
+            earlier,
+        });
     }
     Ok(lengths)
 }
@@ -91,7 +107,7 @@ fn weir_lengths(
 /// the weir's height.
 fn weirs_row(model: FlumeModel, numerics: FlumeNumerics, lengths: &[Lengths]) -> Check {
     let [w0, w1] = model.window();
-    let grows = lengths.windows(2).all(|w| w[1].1 >= w[0].1);
+    let grows = lengths.windows(2).all(|w| w[1].mean >= w[0].mean);
     let which = model.which();
     Check {
         case: "flume_weirs".into(),
@@ -101,13 +117,13 @@ fn weirs_row(model: FlumeModel, numerics: FlumeNumerics, lengths: &[Lengths]) ->
         reference: "the paper: L grows with h_obs".into(),
         result: lengths
             .iter()
-            .map(|(h, l, sd, max, _)| {
+            .map(|w| {
                 format!(
                     "{:.0} mm: {:.1} ± {:.1} cm (largest {:.1})",
-                    1000.0 * h,
-                    100.0 * l,
-                    100.0 * sd,
-                    100.0 * max
+                    1000.0 * w.h_obs,
+                    100.0 * w.mean,
+                    100.0 * w.sd,
+                    100.0 * w.largest
                 )
             })
             .collect::<Vec<_>>()
@@ -124,7 +140,7 @@ fn weirs_row(model: FlumeModel, numerics: FlumeNumerics, lengths: &[Lengths]) ->
 /// Reported, not banded: the runs end at a fixed time, whether or not L has settled.
 fn steadiness_row(model: FlumeModel, numerics: FlumeNumerics, lengths: &[Lengths]) -> Check {
     let [w0, w1] = model.window();
-    let change = |&(_, l, _, _, earlier): &Lengths| l / earlier - 1.0;
+    let change = |w: &Lengths| w.mean / w.earlier - 1.0;
     let steady = lengths.iter().all(|w| change(w).abs() < STEADY_CHANGE);
     Check {
         case: "flume_weirs".into(),
@@ -139,9 +155,9 @@ fn steadiness_row(model: FlumeModel, numerics: FlumeNumerics, lengths: &[Lengths
             .map(|w| {
                 format!(
                     "{:.0} mm: {:.1} → {:.1} cm",
-                    1000.0 * w.0,
-                    100.0 * w.4,
-                    100.0 * w.1
+                    1000.0 * w.h_obs,
+                    100.0 * w.earlier,
+                    100.0 * w.mean
                 )
             })
             .collect::<Vec<_>>()
@@ -181,7 +197,7 @@ impl Validator {
             rows.push(weirs_row(model, self.flume, &lengths));
             series.push(Series::line(
                 format!("talus, {}, mean over {w0}–{w1} s", model.short()),
-                lengths.iter().map(|&(h, l, _, _, _)| (h, l)).collect(),
+                lengths.iter().map(|w| (w.h_obs, w.mean)).collect(),
             ));
         }
         // The headline model's rows and line first, as before.
